@@ -23,14 +23,20 @@ namespace fs = std::filesystem;
 struct SolverCli {
   vtpi::SolverOptions solver;
   std::vector<std::string> ipopt;
-  bool keep_partial = false;
+  std::string method = "auto";
+  bool keep_partial = false, trace = false;
   void add(CLI::App& sub) {
-    sub.add_option("--tol", solver.tolerance, "Ipopt's overall NLP tolerance")
+    sub.add_option("--solver", method,
+                   "auto: Newton on the points-only form where it applies, Ipopt if it fails; "
+                   "newton: Newton only; ipopt: Ipopt on the full VTPI problem (the reference)")
+        ->capture_default_str()->check(CLI::IsMember({"auto", "newton", "ipopt"}));
+    sub.add_flag("--trace", trace, "Print the solver's iterations on stderr");
+    sub.add_option("--tol", solver.tolerance, "Overall NLP tolerance (Ipopt's scaled tolerance; Newton: dual residual)")
         ->capture_default_str()->check(CLI::PositiveNumber);
     sub.add_option("--constraint-tol", solver.constraint_tolerance,
                    "Largest constraint violation accepted (unit-box frame)")
         ->capture_default_str()->check(CLI::PositiveNumber);
-    sub.add_option("--max-iter", solver.max_iterations, "Ipopt iteration cap")
+    sub.add_option("--max-iter", solver.max_iterations, "Iteration cap (per solver)")
         ->capture_default_str()->check(CLI::PositiveNumber);
     sub.add_option("--time-limit", solver.time_limit, "Wall-clock cap in seconds (0: none)")
         ->capture_default_str()->check(CLI::NonNegativeNumber);
@@ -45,6 +51,10 @@ struct SolverCli {
                  "On failure, write the last iterate to OUT's name with '.partial' before the extension");
   }
   void finish() {
+    solver.method = method == "newton" ? vtpi::SolverMethod::Newton
+                    : method == "ipopt" ? vtpi::SolverMethod::Ipopt
+                                        : vtpi::SolverMethod::Auto;
+    if (trace) solver.print_level = 5;
     for (const auto& s : ipopt) {
       const auto eq = s.find('=');
       if (eq == std::string::npos || eq == 0)
@@ -54,6 +64,7 @@ struct SolverCli {
   }
   json to_json() const {
     json j;
+    j["method"] = method;
     j["tolerance"] = solver.tolerance;
     j["constraint_tolerance"] = solver.constraint_tolerance;
     j["max_iterations"] = solver.max_iterations;
@@ -491,6 +502,7 @@ void register_dualize(CLI::App& app) {
                 "Skip counting self-intersecting face pairs");
   sub->add_option("--ply", c->ply, "Also write a PLY with per-face planarity");
   sub->add_flag("--binary", c->binary, "Binary PLY/STL output");
+  c->solver.method = "ipopt";  // dualize's default (see DualizeOptions::solver)
   c->solver.add(*sub);
   cli::add_common_options(*sub, c->common);
   sub->callback([c] {

@@ -50,6 +50,30 @@ TEST(VtpiDerivatives, UnitNormalConstraints) {
   for (int trial = 0; trial < 3; ++trial) expect_ok(check_block(c, random_x(r, kLayout)), "C_norm");
 }
 
+TEST(VtpiDerivatives, CoplanarityConstraints) {
+  Random r;
+  // Planes with 3 (no rows), 4, 5 and 7 distinct points.
+  const std::vector<std::vector<int>> planes{{0, 1, 2}, {0, 1, 2, 3}, {2, 3, 4, 5, 6}, {0, 1, 2, 3, 4, 5, 6}};
+  const std::vector<double> start = random_x(r, kLayout);
+  CoplanarityConstraints c(kLayout, planes, start.data());
+  EXPECT_EQ(c.rows(), 0 + 1 + 2 + 4);
+  for (int trial = 0; trial < 3; ++trial) expect_ok(check_block(c, random_x(r, kLayout)), "C_coplanar");
+  // Zero exactly on coplanar points, and the distance of the 4th point from the reference
+  // triangle's plane when that triangle keeps its start area.
+  std::vector<double> x(kLayout.size(), 0.0);
+  const double flat[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.3, 0.4, 0}};
+  for (int j = 0; j < 4; ++j)
+    for (int k = 0; k < 3; ++k) x[3 * j + k] = flat[j][k];
+  CoplanarityConstraints quad(kLayout, {{0, 1, 2, 3}}, x.data());
+  double g = 1;
+  quad.eval(x.data(), &g);
+  EXPECT_EQ(g, 0.0);
+  ASSERT_EQ(quad.row_list().at(0).point, (std::array<int, 4>{0, 1, 2, 3}));  // largest triangle
+  x[3 * 3 + 2] = 0.25;
+  quad.eval(x.data(), &g);
+  EXPECT_NEAR(g, 0.25, 1e-15);
+}
+
 TEST(VtpiDerivatives, PositionEdgeVectorFairness) {
   Random r;
   std::vector<std::array<double, 3>> pref;

@@ -97,6 +97,8 @@ TEST(VtpiPlanarize, ClosenessTermKeepsVerticesNearTheInputSurface) {
   ASSERT_TRUE(close.success) << close.status;
   EXPECT_EQ(close.rounds, 3);
   EXPECT_LT(vtpi::worst_planarity(planarity(close.mesh)), 1e-10);
-  // Independent check (CGAL distances of the metrics module): closer to the input surface.
-  EXPECT_LT(surface_distance(close.mesh, in).rms, surface_distance(plain.mesh, in).rms);
+  // Independent check (CGAL distances of the metrics module): the vertices and faces are
+  // closer to the input surface (output-to-input; the other direction also measures how much
+  // of the input the shrinking grid leaves uncovered, which closeness does not control).
+  EXPECT_LT(surface_distance(close.mesh, in).rms_a_to_b, 0.5 * surface_distance(plain.mesh, in).rms_a_to_b);
 }

@@ -66,7 +66,7 @@ std::vector<Vec3> vertex_normals(const PolyMesh& mesh) {
 bool judge_outcome(const SolveResult& solve, double worst, double tolerance, const char* what,
                    std::string& status) {
   if (!solve.success) {
-    status = "Ipopt: " + solve.status;
+    status = (solve.method == "newton" ? "Newton: " : "Ipopt: ") + solve.status;
     return false;
   }
   if (!(worst <= tolerance)) {

@@ -256,7 +256,7 @@ bool is_number(const std::string& s, double& v) {
 
 }  // namespace
 
-SolveResult solve(const Problem& problem, const SolverOptions& options, Progress& progress) {
+SolveResult solve_ipopt(const Problem& problem, const SolverOptions& options, Progress& progress) {
   Stopwatch total;
   Ipopt::SmartPtr<Adapter> nlp = new Adapter(problem, options, progress);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();

@@ -293,6 +293,12 @@ PlanarizeResult planarize(const PolyMesh& mesh, const PlanarizeOptions& o, Progr
     prob.terms.erase(prob.terms.begin() + prox_index);
   }
 
+  // The closeness rounds warm-start from planar points, where the Newton path has no homotopy to
+  // follow; on the generated twisted grid it then settled in a minimum farther from the input
+  // surface than Ipopt's (rms output-to-input 4.1 % vs 1.5 % of the diagonal), so Auto means
+  // Ipopt here.
+  SolverOptions solver = o.solver;
+  if (projector && solver.method == SolverMethod::Auto) solver.method = SolverMethod::Ipopt;
   for (int round = 0; round < rounds; ++round) {
     if (projector) {
       Stopwatch w;
@@ -301,7 +307,7 @@ PlanarizeResult planarize(const PolyMesh& mesh, const PlanarizeOptions& o, Progr
       progress("closeness", static_cast<double>(round) / rounds,
                "round " + std::to_string(round + 1) + " of " + std::to_string(rounds));
     }
-    res.solve = solve(prob, o.solver, progress);
+    res.solve = solve(prob, solver, progress);
     res.rounds = round + 1;
     res.iterations += res.solve.iterations;
     res.seconds_optimizer += res.solve.seconds_optimizer;

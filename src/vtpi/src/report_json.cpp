@@ -4,7 +4,11 @@ namespace facet::vtpi {
 
 json to_json(const SolveResult& s) {
   json j;
-  j["solver"] = "Ipopt 3.11 (MUMPS, exact Hessian)";
+  j["solver"] = s.method == "newton" ? "Newton/SQP on the points-only form (MUMPS, exact Hessian)"
+                                     : "Ipopt 3.11 (MUMPS, exact Hessian)";
+  j["method"] = s.method;
+  if (!s.method_note.empty()) j["method_note"] = s.method_note;
+  if (s.newton_iterations > 0) j["newton_iterations_before_ipopt"] = s.newton_iterations;
   j["status"] = s.status;
   j["status_code"] = s.status_code;
   j["iterations"] = s.iterations;

@@ -1,6 +1,7 @@
 #include "facet/vtpi/terms.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace facet::vtpi {
@@ -103,6 +104,142 @@ void UnitNormalConstraints::hessian_values(const double* x, const double* lambda
                                            double* v) const {
   for (int i = 0; i < rows(); ++i)
     for (int k = 0; k < 3; ++k) v[3 * i + k] = 2.0 * lambda[i];
+}
+
+// ---------------------------------------------------------------- CoplanarityConstraints
+
+namespace {
+
+using M3 = std::array<std::array<double, 3>, 3>;
+
+// [v]_x, the cross-product matrix: [v]_x w = v x w.
+M3 skew(const double* v, double s) {
+  return {{{0, -s * v[2], s * v[1]}, {s * v[2], 0, -s * v[0]}, {-s * v[1], s * v[0], 0}}};
+}
+
+void sub3(const double* a, const double* b, double* out) {
+  out[0] = a[0] - b[0], out[1] = a[1] - b[1], out[2] = a[2] - b[2];
+}
+
+void cross3(const double* a, const double* b, double* out) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+}  // namespace
+
+CoplanarityConstraints::CoplanarityConstraints(Layout layout,
+                                               const std::vector<std::vector<int>>& plane_points,
+                                               const double* start)
+    : l_(layout) {
+  auto area2 = [&](int a, int b, int c) {
+    double u[3], v[3], w[3];
+    sub3(start + l_.point(b), start + l_.point(a), u);
+    sub3(start + l_.point(c), start + l_.point(a), v);
+    cross3(u, v, w);
+    return std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+  };
+  for (const auto& pts : plane_points) {
+    const int k = static_cast<int>(pts.size());
+    if (k < 4) continue;
+    std::array<int, 3> best{0, k / 3, 2 * k / 3};
+    if (k <= 12) {
+      double top = -1;
+      for (int a = 0; a < k; ++a)
+        for (int b = a + 1; b < k; ++b)
+          for (int c = b + 1; c < k; ++c)
+            if (const double s = area2(pts[a], pts[b], pts[c]); s > top) top = s, best = {a, b, c};
+    }
+    const double area = area2(pts[best[0]], pts[best[1]], pts[best[2]]);
+    const double scale = area > 0 ? 1.0 / area : 1.0;
+    for (int m = 0; m < k; ++m)
+      if (m != best[0] && m != best[1] && m != best[2])
+        rows_.push_back({{pts[best[0]], pts[best[1]], pts[best[2]], pts[m]}, scale});
+  }
+}
+
+void CoplanarityConstraints::bounds(double* lower, double* upper) const {
+  std::fill(lower, lower + rows(), 0.0);
+  std::fill(upper, upper + rows(), 0.0);
+}
+
+// V = a . (b x c) with a = x1 - x0, b = x2 - x0, c = x3 - x0.
+void CoplanarityConstraints::eval(const double* x, double* g) const {
+  for (int r = 0; r < rows(); ++r) {
+    const auto& q = rows_[r];
+    double a[3], b[3], c[3], bc[3];
+    sub3(x + l_.point(q.point[1]), x + l_.point(q.point[0]), a);
+    sub3(x + l_.point(q.point[2]), x + l_.point(q.point[0]), b);
+    sub3(x + l_.point(q.point[3]), x + l_.point(q.point[0]), c);
+    cross3(b, c, bc);
+    g[r] = q.scale * (a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2]);
+  }
+}
+
+void CoplanarityConstraints::jacobian_pattern(std::vector<Entry>& out) const {
+  for (int r = 0; r < rows(); ++r)
+    for (int p : rows_[r].point)
+      for (int k = 0; k < 3; ++k) out.push_back({r, l_.point(p) + k});
+}
+
+// dV/dx1 = b x c, dV/dx2 = c x a, dV/dx3 = a x b, dV/dx0 = -(their sum).
+void CoplanarityConstraints::jacobian_values(const double* x, double* v) const {
+  for (int r = 0; r < rows(); ++r) {
+    const auto& q = rows_[r];
+    double a[3], b[3], c[3], d[4][3];
+    sub3(x + l_.point(q.point[1]), x + l_.point(q.point[0]), a);
+    sub3(x + l_.point(q.point[2]), x + l_.point(q.point[0]), b);
+    sub3(x + l_.point(q.point[3]), x + l_.point(q.point[0]), c);
+    cross3(b, c, d[1]);
+    cross3(c, a, d[2]);
+    cross3(a, b, d[3]);
+    for (int k = 0; k < 3; ++k) d[0][k] = -(d[1][k] + d[2][k] + d[3][k]);
+    double* o = v + 12 * r;
+    for (int p = 0; p < 4; ++p)
+      for (int k = 0; k < 3; ++k) o[3 * p + k] = q.scale * d[p][k];
+  }
+}
+
+// V is affine in each point, so only the 6 blocks between distinct points are nonzero.
+static constexpr int kPairs[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+
+void CoplanarityConstraints::hessian_pattern(std::vector<Entry>& out) const {
+  for (const auto& q : rows_)
+    for (const auto& pr : kPairs)
+      for (int s = 0; s < 3; ++s)
+        for (int t = 0; t < 3; ++t)
+          out.push_back(lower(l_.point(q.point[pr[0]]) + s, l_.point(q.point[pr[1]]) + t));
+}
+
+// With Q_ab = -[c]_x, Q_ac = [b]_x, Q_bc = -[a]_x (d^2 V / da db etc.) and x0 entering a, b
+// and c with -1: H_12 = Q_ab, H_13 = Q_ac, H_23 = Q_bc, H_01 = -(Q_ba + Q_ca),
+// H_02 = -(Q_ab + Q_cb), H_03 = -(Q_ac + Q_bc), H_00 = 0 (Q_ba = Q_ab^T).
+void CoplanarityConstraints::hessian_values(const double* x, const double* lambda,
+                                            double* v) const {
+  for (int r = 0; r < rows(); ++r) {
+    const auto& q = rows_[r];
+    const double f = lambda[r] * q.scale;
+    double a[3], b[3], c[3];
+    sub3(x + l_.point(q.point[1]), x + l_.point(q.point[0]), a);
+    sub3(x + l_.point(q.point[2]), x + l_.point(q.point[0]), b);
+    sub3(x + l_.point(q.point[3]), x + l_.point(q.point[0]), c);
+    const M3 qab = skew(c, -f), qac = skew(b, f), qbc = skew(a, -f);
+    M3 blocks[6];
+    for (int s = 0; s < 3; ++s)
+      for (int t = 0; t < 3; ++t) {
+        blocks[3][s][t] = qab[s][t];                      // (1, 2)
+        blocks[4][s][t] = qac[s][t];                      // (1, 3)
+        blocks[5][s][t] = qbc[s][t];                      // (2, 3)
+        blocks[0][s][t] = -(qab[t][s] + qac[t][s]);       // (0, 1): -(Q_ba + Q_ca)
+        blocks[1][s][t] = -(qab[s][t] + qbc[t][s]);       // (0, 2): -(Q_ab + Q_cb)
+        blocks[2][s][t] = -(qac[s][t] + qbc[s][t]);       // (0, 3): -(Q_ac + Q_bc)
+      }
+    double* o = v + 54 * r;
+    for (int p = 0; p < 6; ++p)
+      for (int s = 0; s < 3; ++s)
+        for (int t = 0; t < 3; ++t) *o++ = blocks[p][s][t];
+  }
 }
 
 // ---------------------------------------------------------------- PointLeastSquares

@@ -57,7 +57,14 @@ struct DualizeOptions {
   double tpi_singular_ratio = 1e-6;
   /// Count self-intersecting face pairs of the output (CGAL, exact predicates).
   bool count_self_intersections = true;
-  SolverOptions solver;
+  /// Ipopt by default: on duals of triangle meshes the Newton path (facet/vtpi/newton.h) is
+  /// slower (measured: torus.obj 1181 iterations) and meets rank-deficient coplanarity
+  /// Jacobians where dual faces degenerate.
+  SolverOptions solver = [] {
+    SolverOptions s;
+    s.method = SolverMethod::Ipopt;
+    return s;
+  }();
 };
 
 struct DualizeResult {

@@ -60,6 +60,10 @@ class ConstraintBlock {
   /// Hessian of sum_r lambda_r g_r(x), lower triangle.
   virtual void hessian_pattern(std::vector<Entry>& out) const = 0;
   virtual void hessian_values(const double* x, const double* lambda, double* values) const = 0;
+  /// If > 0, the Hessian pattern comes in consecutive groups of this many entries per row (row
+  /// r owns entries [r k, (r + 1) k)), so a solver can treat each row's curvature on its own
+  /// (the Newton solver projects it onto the PSD cone where the exact Hessian is not usable).
+  virtual int hessian_entries_per_row() const { return 0; }
 };
 
 /// A weighted energy term as it sits in a problem.
@@ -90,7 +94,15 @@ struct Problem {
   double max_violation(const double* x) const;
 };
 
+/// Which solver runs a problem (see solve()).
+enum class SolverMethod {
+  Auto,    ///< Newton on the points-only form where it applies, Ipopt otherwise or if it fails
+  Newton,  ///< Newton on the points-only form only (fails where it does not apply)
+  Ipopt,   ///< Ipopt on the full problem: the reference path
+};
+
 struct SolverOptions {
+  SolverMethod method = SolverMethod::Auto;
   /// Ipopt's overall (scaled) NLP tolerance.
   double tolerance = 1e-9;
   /// Absolute constraint violation accepted at the solution (the model is normalized to a unit
@@ -124,11 +136,22 @@ struct SolveResult {
   double seconds_optimizer = 0;    ///< total - function (Table 4.1's t_opt)
   int variables = 0, constraints = 0, jacobian_nonzeros = 0, hessian_nonzeros = 0;
   std::vector<std::pair<std::string, double>> term_values;  ///< unweighted, at x
+  /// "newton" (points-only SQP, facet/vtpi/newton.h) or "ipopt".
+  std::string method = "ipopt";
+  /// Why Newton did not run or did not finish when Ipopt produced the result ("" otherwise).
+  std::string method_note;
+  int newton_iterations = 0;       ///< of a failed Newton attempt before Ipopt (0 if none)
 };
+
+/// Solves `problem` by options.method. Auto: if the problem has a points-only form
+/// (eliminate_planes in facet/vtpi/newton.h), solve_newton() on it, and Ipopt on the full
+/// problem if that fails; otherwise Ipopt. The times and iterations of a failed Newton attempt
+/// are included in the result. Never throws for solver failure (see `success`).
+SolveResult solve(const Problem& problem, const SolverOptions& options, Progress& progress);
 
 /// Runs Ipopt on `problem`. Never throws for solver failure (see `success`); throws SolverError
 /// only if Ipopt cannot be set up at all.
-SolveResult solve(const Problem& problem, const SolverOptions& options, Progress& progress);
+SolveResult solve_ipopt(const Problem& problem, const SolverOptions& options, Progress& progress);
 
 /// Finite-difference check of one term or block at x: the largest relative error of the
 /// gradient/Jacobian and of the Hessian (relative to max(1, |exact|)).

@@ -27,6 +27,7 @@ class IntersectionConstraints : public ConstraintBlock {
   void hessian_pattern(std::vector<Entry>& out) const override;
   void hessian_values(const double* x, const double* lambda, double* values) const override;
   const std::vector<Incidence>& incidences() const { return inc_; }
+  const std::vector<std::array<double, 3>>& anchors() const { return anchor_; }
 
  private:
   Layout l_;
@@ -49,6 +50,39 @@ class UnitNormalConstraints : public ConstraintBlock {
 
  private:
   Layout l_;
+};
+
+/// The points-only form of C_int for planes that carry no energy of their own: the points of
+/// each plane are coplanar (the normals and offsets eliminated). A plane with k >= 4 points
+/// gets k - 3 rows V(x_a, x_b, x_c, x_m) / A_abc: the signed volume (times 6) of the tetrahedron
+/// on the plane's reference triangle (a, b, c) and one more point m, over the reference
+/// triangle's doubled area at the start, i.e. the distance of x_m from the plane through the
+/// reference triangle. The reference triangle is the plane's largest-area corner triple at the
+/// start (planes with up to 12 points; else corners 0, k/3, 2k/3). Planes with <= 3 points
+/// give no rows. Used by the Newton solver (facet/vtpi/newton.h).
+class CoplanarityConstraints : public ConstraintBlock {
+ public:
+  struct Row {
+    std::array<int, 4> point;  ///< a, b, c, m
+    double scale = 1;          ///< 1 / A_abc
+  };
+  /// `start` holds the points (3 per point, layout.point(j)) the reference triangles come from.
+  CoplanarityConstraints(Layout layout, const std::vector<std::vector<int>>& plane_points,
+                         const double* start);
+  std::string name() const override { return "coplanarity"; }
+  int rows() const override { return static_cast<int>(rows_.size()); }
+  void bounds(double* lower, double* upper) const override;
+  void eval(const double* x, double* g) const override;
+  void jacobian_pattern(std::vector<Entry>& out) const override;
+  void jacobian_values(const double* x, double* values) const override;
+  void hessian_pattern(std::vector<Entry>& out) const override;
+  void hessian_values(const double* x, const double* lambda, double* values) const override;
+  int hessian_entries_per_row() const override { return 54; }
+  const std::vector<Row>& row_list() const { return rows_; }
+
+ private:
+  Layout l_;
+  std::vector<Row> rows_;
 };
 
 /// Quadratic least squares over points: E = sum_r w_r |sum_k c_rk x_{p_rk} - t_r|^2.

@@ -1,0 +1,798 @@
+#include "facet/vtpi/newton.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <dmumps_c.h>
+
+#include "facet/core/errors.h"
+#include "facet/core/report.h"
+#include "facet/vtpi/terms.h"
+
+namespace facet::vtpi {
+
+// ---------------------------------------------------------------- eliminating the planes
+
+std::optional<PointsOnlyProblem> eliminate_planes(const Problem& full, std::string& why) {
+  const Layout& l = full.layout;
+  if (l.extra != 0) return why = "the problem has extra variables", std::nullopt;
+  const IntersectionConstraints* c_int = nullptr;
+  bool c_norm = false;
+  for (const auto& c : full.constraints) {
+    if (auto* p = dynamic_cast<const IntersectionConstraints*>(c.get()); p && !c_int) c_int = p;
+    else if (dynamic_cast<const UnitNormalConstraints*>(c.get()) && !c_norm) c_norm = true;
+    else return why = "constraint block '" + c->name() + "' has no points-only form", std::nullopt;
+  }
+  if (!c_int || !c_norm) return why = "not a VTPI problem (C_int and C_norm expected)", std::nullopt;
+  for (const auto& t : full.terms) {
+    const EnergyTerm* e = t.term.get();
+    if (!dynamic_cast<const PointLeastSquares*>(e) && !dynamic_cast<const EdgeLengthTerm*>(e) &&
+        !dynamic_cast<const TangentPlaneTerm*>(e))
+      return why = "energy term '" + e->name() + "' acts on the planes", std::nullopt;
+  }
+  for (int k = 3 * l.points; k < l.size(); ++k)
+    if (full.lower[k] == full.upper[k]) return why = "a plane variable is fixed", std::nullopt;
+
+  PointsOnlyProblem r;
+  r.plane_points.assign(l.planes, {});
+  for (const auto& inc : c_int->incidences()) {
+    auto& pts = r.plane_points[inc.plane];
+    if (std::find(pts.begin(), pts.end(), inc.point) == pts.end()) pts.push_back(inc.point);
+  }
+  Problem& p = r.problem;
+  p.allocate(Layout{l.points, 0, 0});
+  for (int k = 0; k < 3 * l.points; ++k) {
+    p.start[k] = full.start[k];
+    p.lower[k] = full.lower[k];
+    p.upper[k] = full.upper[k];
+  }
+  // The point terms index points only (layout.point(j) = 3 j in both layouts).
+  p.terms = full.terms;
+  p.add_constraint(std::make_shared<CoplanarityConstraints>(p.layout, r.plane_points, p.start.data()));
+  return r;
+}
+
+std::vector<double> restore_planes(const Problem& full, const PointsOnlyProblem& reduced,
+                                   const std::vector<double>& points) {
+  const Layout& l = full.layout;
+  const IntersectionConstraints* c_int = nullptr;
+  for (const auto& c : full.constraints)
+    if (auto* p = dynamic_cast<const IntersectionConstraints*>(c.get())) c_int = p;
+  std::vector<double> x = full.start;
+  std::copy(points.begin(), points.begin() + 3 * l.points, x.begin());
+  for (int i = 0; i < l.planes; ++i) {
+    const auto& pts = reduced.plane_points[i];
+    const Eigen::Vector3d n0(full.start[l.normal(i)], full.start[l.normal(i) + 1],
+                             full.start[l.normal(i) + 2]);
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int j : pts) c += Eigen::Vector3d(x[l.point(j)], x[l.point(j) + 1], x[l.point(j) + 2]);
+    if (!pts.empty()) c /= static_cast<double>(pts.size());
+    Eigen::Vector3d n = n0;
+    if (pts.size() >= 3) {
+      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+      for (int j : pts) {
+        const Eigen::Vector3d q = Eigen::Vector3d(x[l.point(j)], x[l.point(j) + 1], x[l.point(j) + 2]) - c;
+        C += q * q.transpose();
+      }
+      n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0);
+    } else if (pts.size() == 2) {
+      const int a = pts[0], b = pts[1];
+      const Eigen::Vector3d d = Eigen::Vector3d(x[l.point(b)] - x[l.point(a)], x[l.point(b) + 1] - x[l.point(a) + 1],
+                                                x[l.point(b) + 2] - x[l.point(a) + 2]);
+      if (d.squaredNorm() > 0) n -= d * (n.dot(d) / d.squaredNorm());
+    }
+    if (n.squaredNorm() == 0) n = n0;
+    n.normalize();
+    if (n.dot(n0) < 0) n = -n;
+    const auto& v = c_int->anchors()[i];
+    for (int k = 0; k < 3; ++k) x[l.normal(i) + k] = n[k];
+    x[l.offset(i)] = n.dot(c - Eigen::Vector3d(v[0], v[1], v[2]));
+  }
+  return x;
+}
+
+// ---------------------------------------------------------------- the SQP solver
+
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+
+/// Full steps tried with growing regularization before backtracking.
+constexpr int kRegularizedRetries = 4;
+/// Iteration cap of the Newton attempt in SolverMethod::Auto before Ipopt takes over.
+constexpr int kAutoNewtonIterations = 500;
+
+/// Smaller steps in s tried before the homotopy hands over to the plain SQP.
+constexpr int kHomotopyRetries = 12;
+
+/// The KKT matrix [W + dw I, J^T; J, -dc I] (lower triangle), with the slot of every
+/// contribution precomputed, so each iteration only adds values.
+class Kkt {
+ public:
+  int n = 0, m = 0;
+  std::vector<int> pos;   ///< KKT index (free variables, then constraint rows) -> position
+  SpMat K;
+  std::vector<int> diag;  ///< slot of each position's diagonal
+
+  /// pairs: lower-triangle (KKT index, KKT index) entries (KKT index: free variables, then
+  /// constraint rows). The positions are the identity: MUMPS orders and pivots itself.
+  void build(int n_, int m_, const std::vector<std::pair<int, int>>& pairs) {
+    n = n_, m = m_;
+    pos.resize(n + m);
+    for (int k = 0; k < n + m; ++k) pos[k] = k;
+    std::vector<Eigen::Triplet<double>> e;
+    e.reserve(pairs.size() + n + m);
+    for (const auto& [a, b] : pairs) e.emplace_back(std::max(pos[a], pos[b]), std::min(pos[a], pos[b]), 0.0);
+    for (int k = 0; k < n + m; ++k) e.emplace_back(k, k, 0.0);
+    K.resize(n + m, n + m);
+    K.setFromTriplets(e.begin(), e.end());
+    K.makeCompressed();
+    diag.resize(n + m);
+    for (int k = 0; k < n + m; ++k) diag[k] = slot_at(k, k);
+  }
+
+  /// Slot of KKT entry (a, b) (either order).
+  int slot(int a, int b) const {
+    const int r = std::max(pos[a], pos[b]), c = std::min(pos[a], pos[b]);
+    return slot_at(r, c);
+  }
+
+ private:
+  int slot_at(int r, int c) const {
+    const int* begin = K.innerIndexPtr() + K.outerIndexPtr()[c];
+    const int* end = K.innerIndexPtr() + K.outerIndexPtr()[c + 1];
+    const int* it = std::lower_bound(begin, end, r);
+    if (it == end || *it != r) throw SolverError("newton: KKT pattern misses an entry");
+    return static_cast<int>(it - K.innerIndexPtr());
+  }
+};
+
+/// MUMPS (sequential, the same library Ipopt uses) on a symmetric matrix given by its lower
+/// triangle: analysis once, then numerical factorization with threshold pivoting (1x1 and 2x2)
+/// and the number of negative pivots (the inertia).
+class MumpsLdlt {
+ public:
+  ~MumpsLdlt() {
+    if (init_) {
+      id_.job = -2;
+      dmumps_c(&id_);
+    }
+  }
+  void analyze(const SpMat& lower) {
+    id_ = DMUMPS_STRUC_C{};
+    id_.job = -1, id_.par = 1, id_.sym = 2, id_.comm_fortran = -987654;
+    dmumps_c(&id_);
+    init_ = true;
+    id_.icntl[0] = -1, id_.icntl[1] = -1, id_.icntl[2] = -1, id_.icntl[3] = 0;
+    id_.icntl[13] = 100;  // ICNTL(14): workspace margin (%)
+    id_.cntl[0] = 1e-2;   // CNTL(1): threshold pivoting (MUMPS default for symmetric indefinite)
+    n_ = lower.rows();
+    irn_.clear(), jcn_.clear();
+    for (int c = 0; c < lower.outerSize(); ++c)
+      for (SpMat::InnerIterator it(lower, c); it; ++it) irn_.push_back(it.row() + 1), jcn_.push_back(c + 1);
+    values_.assign(irn_.size(), 0.0);
+    id_.n = n_;
+    id_.nnz = static_cast<MUMPS_INT8>(irn_.size());
+    id_.irn = irn_.data(), id_.jcn = jcn_.data(), id_.a = values_.data();
+    id_.job = 1;
+    dmumps_c(&id_);
+    if (id_.info[0] < 0) throw SolverError("newton: MUMPS analysis failed (INFO(1) = " + std::to_string(id_.info[0]) + ")");
+  }
+  /// Values in the order of the analyzed lower triangle. Returns false if MUMPS failed.
+  bool factorize(const double* values) {
+    std::copy(values, values + values_.size(), values_.begin());
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      id_.job = 2;
+      dmumps_c(&id_);
+      if (id_.info[0] == -8 || id_.info[0] == -9) {  // workspace too small: grow and retry
+        id_.icntl[13] *= 4;
+        continue;
+      }
+      break;
+    }
+    return id_.info[0] >= 0;
+  }
+  int negative_pivots() const { return id_.infog[11]; }
+  int null_pivots() const { return id_.infog[27]; }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) {
+    Eigen::VectorXd x = b;
+    id_.rhs = x.data();
+    id_.nrhs = 1, id_.lrhs = n_;
+    id_.job = 3;
+    dmumps_c(&id_);
+    if (id_.info[0] < 0) x.setConstant(std::nan(""));
+    return x;
+  }
+
+ private:
+  DMUMPS_STRUC_C id_{};
+  bool init_ = false;
+  int n_ = 0;
+  std::vector<MUMPS_INT> irn_, jcn_;
+  std::vector<double> values_;
+};
+
+struct Block {
+  std::size_t jac_begin = 0, jac_count = 0, hess_begin = 0, hess_count = 0;
+  int row = 0;
+};
+
+/// The Hessian entries of one constraint row (ConstraintBlock::hessian_entries_per_row), for
+/// projecting that row's curvature lambda_r Hess g_r onto the PSD cone.
+struct RowCurvature {
+  std::size_t begin = 0;                      ///< first entry in hess_con_
+  std::vector<int> vars;                      ///< free variables (local index -> free index)
+  std::vector<std::array<signed char, 2>> at; ///< per entry: local (i, j), -1 if fixed
+  std::vector<int> slots;                     ///< KKT slot of local lower pair (i, j), i >= j
+};
+
+class Sqp {
+ public:
+  Sqp(const Problem& p, const SolverOptions& o, Progress& progress) : p_(p), o_(o), progress_(progress) {
+    N_ = p.layout.size();
+    free_.assign(N_, -1);
+    for (int k = 0; k < N_; ++k) {
+      if (p.lower[k] == p.upper[k]) continue;
+      if (std::isfinite(p.lower[k]) || std::isfinite(p.upper[k]))
+        throw SolverError("newton: variable bounds other than fixing are not supported");
+      free_[k] = n_++;
+      vars_.push_back(k);
+    }
+    for (const auto& c : p.constraints) {
+      std::vector<double> lo(c->rows()), up(c->rows());
+      c->bounds(lo.data(), up.data());
+      for (int r = 0; r < c->rows(); ++r)
+        if (lo[r] != up[r]) throw SolverError("newton: inequality constraints are not supported");
+      Block b;
+      b.row = m_;
+      b.jac_begin = jac_.size();
+      c->jacobian_pattern(jac_);
+      b.jac_count = jac_.size() - b.jac_begin;
+      for (std::size_t k = b.jac_begin; k < jac_.size(); ++k) jac_[k].row += m_;
+      b.hess_begin = hess_con_.size();
+      c->hessian_pattern(hess_con_);
+      b.hess_count = hess_con_.size() - b.hess_begin;
+      blocks_.push_back(b);
+      m_ += c->rows();
+    }
+    for (const auto& t : p.terms) {
+      term_begin_.push_back(hess_term_.size());
+      t.term->hessian_pattern(hess_term_);
+    }
+    term_begin_.push_back(hess_term_.size());
+
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      const int k = p.constraints[b]->hessian_entries_per_row();
+      if (k <= 0 || static_cast<std::size_t>(k) * p.constraints[b]->rows() != blocks_[b].hess_count) {
+        for (std::size_t e = blocks_[b].hess_begin; e < blocks_[b].hess_begin + blocks_[b].hess_count; ++e)
+          exact_con_.push_back(e);
+        continue;
+      }
+      for (int r = 0; r < p.constraints[b]->rows(); ++r) {
+        RowCurvature rc;
+        rc.begin = blocks_[b].hess_begin + static_cast<std::size_t>(k) * r;
+        auto local = [&](int var) -> signed char {
+          const int f = free_[var];
+          if (f < 0) return -1;
+          auto it = std::find(rc.vars.begin(), rc.vars.end(), f);
+          if (it != rc.vars.end()) return static_cast<signed char>(it - rc.vars.begin());
+          rc.vars.push_back(f);
+          return static_cast<signed char>(rc.vars.size() - 1);
+        };
+        for (int e = 0; e < k; ++e) {
+          const Entry& en = hess_con_[rc.begin + e];
+          rc.at.push_back({local(en.row), local(en.col)});
+        }
+        if (rc.vars.size() > 12) throw SolverError("newton: a constraint row couples more than 12 variables");
+        rows_curv_.push_back(std::move(rc));
+      }
+    }
+
+    // KKT pattern and slots.
+    std::vector<std::pair<int, int>> pairs;
+    auto add_pair = [&](int a, int b) { pairs.emplace_back(std::max(a, b), std::min(a, b)); };
+    for (const auto& rc : rows_curv_)
+      for (std::size_t i = 0; i < rc.vars.size(); ++i)
+        for (std::size_t j = 0; j <= i; ++j) add_pair(rc.vars[i], rc.vars[j]);
+    for (const auto& e : hess_term_)
+      if (free_[e.row] >= 0 && free_[e.col] >= 0) add_pair(free_[e.row], free_[e.col]);
+    for (const auto& e : hess_con_)
+      if (free_[e.row] >= 0 && free_[e.col] >= 0) add_pair(free_[e.row], free_[e.col]);
+    for (const auto& e : jac_)
+      if (free_[e.col] >= 0) add_pair(n_ + e.row, free_[e.col]);
+    kkt_.build(n_, m_, pairs);
+    auto slot_of = [&](const Entry& e, int offset_row) {
+      const int a = offset_row >= 0 ? offset_row + e.row : free_[e.row];
+      const int b = free_[e.col];
+      return (a < 0 || b < 0) ? -1 : kkt_.slot(a, b);
+    };
+    for (const auto& e : hess_term_) term_slot_.push_back(slot_of(e, -1));
+    for (const auto& e : hess_con_) con_slot_.push_back(slot_of(e, -1));
+    for (const auto& e : jac_) jac_slot_.push_back(slot_of(e, n_));
+    for (auto& rc : rows_curv_)
+      for (std::size_t i = 0; i < rc.vars.size(); ++i)
+        for (std::size_t j = 0; j <= i; ++j) rc.slots.push_back(kkt_.slot(rc.vars[i], rc.vars[j]));
+    term_values_.resize(hess_term_.size());
+    con_values_.resize(hess_con_.size());
+    jac_values_.resize(jac_.size());
+  }
+
+  SolveResult run();
+
+ private:
+  // Evaluations at xfull_ (timed as function time).
+  double energy(const std::vector<double>& x) {
+    Stopwatch w;
+    const double e = p_.energy(x.data());
+    fcn_ += w.seconds();
+    return e;
+  }
+  void constraints(const std::vector<double>& x, Eigen::VectorXd& g) {
+    Stopwatch w;
+    g.resize(m_);
+    for (std::size_t b = 0; b < blocks_.size(); ++b) p_.constraints[b]->eval(x.data(), g.data() + blocks_[b].row);
+    fcn_ += w.seconds();
+  }
+  void gradient(const std::vector<double>& x, Eigen::VectorXd& grad) {
+    Stopwatch w;
+    std::vector<double> full(N_, 0.0);
+    for (const auto& t : p_.terms) t.term->add_gradient(x.data(), t.weight, full.data());
+    grad.resize(n_);
+    for (int k = 0; k < n_; ++k) grad[k] = full[vars_[k]];
+    fcn_ += w.seconds();
+  }
+  void jacobian(const std::vector<double>& x) {
+    Stopwatch w;
+    for (std::size_t b = 0; b < blocks_.size(); ++b)
+      p_.constraints[b]->jacobian_values(x.data(), jac_values_.data() + blocks_[b].jac_begin);
+    fcn_ += w.seconds();
+  }
+  void hessians(const std::vector<double>& x, const Eigen::VectorXd& lambda) {
+    Stopwatch w;
+    for (std::size_t t = 0; t < p_.terms.size(); ++t)
+      p_.terms[t].term->hessian_values(x.data(), p_.terms[t].weight, term_values_.data() + term_begin_[t]);
+    for (std::size_t b = 0; b < blocks_.size(); ++b)
+      p_.constraints[b]->hessian_values(x.data(), lambda.data() + blocks_[b].row,
+                                        con_values_.data() + blocks_[b].hess_begin);
+    fcn_ += w.seconds();
+  }
+  // J^T v over the free variables.
+  Eigen::VectorXd jt(const Eigen::VectorXd& v) const {
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(n_);
+    for (std::size_t k = 0; k < jac_.size(); ++k)
+      if (const int c = free_[jac_[k].col]; c >= 0) out[c] += jac_values_[k] * v[jac_[k].row];
+    return out;
+  }
+  // dx^T W dx with W the assembled (unregularized) Hessian block of the KKT matrix.
+  double curvature(const Eigen::VectorXd& dx) const {
+    double s = 0;
+    auto add = [&](const std::vector<Entry>& pat, const std::vector<double>& val) {
+      for (std::size_t k = 0; k < pat.size(); ++k) {
+        const int a = free_[pat[k].row], b = free_[pat[k].col];
+        if (a < 0 || b < 0) continue;
+        s += (a == b ? 1.0 : 2.0) * val[k] * dx[a] * dx[b];
+      }
+    };
+    add(hess_term_, term_values_);
+    add(hess_con_, con_values_);
+    return s;
+  }
+  void set_point(std::vector<double>& full, const Eigen::VectorXd& x) const {
+    for (int k = 0; k < n_; ++k) full[vars_[k]] = x[k];
+  }
+
+  const Problem& p_;
+  const SolverOptions& o_;
+  Progress& progress_;
+  int N_ = 0, n_ = 0, m_ = 0;
+  std::vector<int> free_, vars_;
+  std::vector<Block> blocks_;
+  std::vector<Entry> jac_, hess_con_, hess_term_;
+  std::vector<std::size_t> term_begin_;
+  std::vector<int> term_slot_, con_slot_, jac_slot_;
+  std::vector<std::size_t> exact_con_;   ///< constraint Hessian entries without row groups
+  std::vector<RowCurvature> rows_curv_;
+  std::vector<double> term_values_, con_values_, jac_values_;
+  Kkt kkt_;
+  double fcn_ = 0;
+};
+
+SolveResult Sqp::run() {
+  Stopwatch total;
+  SolveResult res;
+  res.method = "newton";
+  res.variables = n_;
+  res.constraints = m_;
+  res.jacobian_nonzeros = static_cast<int>(jac_.size());
+  res.hessian_nonzeros = static_cast<int>(hess_term_.size() + hess_con_.size());
+  progress_("optimize", 0, "Newton with " + std::to_string(n_) + " variables, " + std::to_string(m_) +
+                               " constraints");
+
+  std::vector<double> xfull = p_.start, trial_full = p_.start;
+  Eigen::VectorXd x(n_), lambda = Eigen::VectorXd::Zero(m_), grad, g, g_trial, g0;
+  for (int k = 0; k < n_; ++k) x[k] = p_.start[vars_[k]];
+  MumpsLdlt mumps;
+  mumps.analyze(kkt_.K);
+  if (o_.print_level > 0)
+    std::fprintf(stderr, "newton: KKT %d x %d, %ld nonzeros (lower triangle)\n", n_ + m_, n_ + m_,
+                 static_cast<long>(kkt_.K.nonZeros()));
+  double* K = kkt_.K.valuePtr();
+  std::vector<double> base(kkt_.K.nonZeros());
+  double delta_last = 0, delta_c = 0, nu = 0, mu_lm = 0, t_factor = 0, t_project = 0;
+  int factorizations = 0, iterations = 0;
+  bool converged = false;
+  std::string status = "maximum number of iterations exceeded";
+
+  // Scale of the energy's curvature: the mean diagonal of Hess E at the start.
+  double diag_scale = 0;
+  {
+    hessians(xfull, lambda);
+    std::vector<double> d(n_, 0.0);
+    for (std::size_t k = 0; k < hess_term_.size(); ++k)
+      if (hess_term_[k].row == hess_term_[k].col && free_[hess_term_[k].row] >= 0)
+        d[free_[hess_term_[k].row]] += term_values_[k];
+    for (double v : d) diag_scale += std::abs(v);
+    diag_scale = n_ ? std::max(diag_scale / n_, 1e-12) : 1.0;
+  }
+  // [W, J^T; J, 0] at the current point and multipliers, unregularized, into `base`.
+  // projected: each grouped constraint row's lambda_r Hess g_r replaced by its PSD part
+  // (eigenvalues clamped at 0), which makes W positive definite (a convexified model) where
+  // the exact one lacks the inertia of a minimizer.
+  auto assemble = [&](bool projected) {
+    hessians(xfull, lambda);
+    std::fill(base.begin(), base.end(), 0.0);
+    for (std::size_t k = 0; k < term_slot_.size(); ++k)
+      if (term_slot_[k] >= 0) base[term_slot_[k]] += term_values_[k];
+    if (!projected) {
+      for (std::size_t k = 0; k < con_slot_.size(); ++k)
+        if (con_slot_[k] >= 0) base[con_slot_[k]] += con_values_[k];
+    } else {
+      for (std::size_t k : exact_con_)
+        if (con_slot_[k] >= 0) base[con_slot_[k]] += con_values_[k];
+      Stopwatch pw;
+      const int rows = static_cast<int>(rows_curv_.size());
+      std::vector<double> packed(rows_curv_.size() * 78);
+#pragma omp parallel for schedule(static) if (rows > 2000)
+      for (int r = 0; r < rows; ++r) {
+        const RowCurvature& rc = rows_curv_[r];
+        const int nv = static_cast<int>(rc.vars.size());
+        Eigen::Matrix<double, 12, 12> H = Eigen::Matrix<double, 12, 12>::Zero();  // zero-padded
+        for (std::size_t e = 0; e < rc.at.size(); ++e) {
+          const auto [i, j] = rc.at[e];
+          if (i < 0 || j < 0) continue;
+          const double v = con_values_[rc.begin + e];
+          H(i, j) += v;
+          if (i != j) H(j, i) += v;
+        }
+        Eigen::SelfAdjointEigenSolver<decltype(H)> es(H);
+        const auto D = es.eigenvalues().cwiseMax(0.0).eval();
+        const auto P = (es.eigenvectors() * D.asDiagonal() * es.eigenvectors().transpose()).eval();
+        double* out = packed.data() + 78 * r;
+        for (int i = 0; i < nv; ++i)
+          for (int j = 0; j <= i; ++j) *out++ = P(i, j);
+      }
+      for (int r = 0; r < rows; ++r) {
+        const double* in = packed.data() + 78 * r;
+        for (int slot : rows_curv_[r].slots) base[slot] += *in++;
+      }
+      t_project += pw.seconds();
+    }
+    for (std::size_t k = 0; k < jac_slot_.size(); ++k)
+      if (jac_slot_[k] >= 0) base[jac_slot_[k]] += jac_values_[k];
+  };
+  // 1: n positive and m negative pivots; 0: wrong inertia; -1: a (nearly) zero pivot.
+  auto factorize = [&](double dw) {
+    Stopwatch fw;
+    std::copy(base.begin(), base.end(), K);
+    for (int k = 0; k < n_; ++k) K[kkt_.diag[kkt_.pos[k]]] += dw;
+    for (int r = 0; r < m_; ++r) K[kkt_.diag[kkt_.pos[n_ + r]]] -= delta_c;
+    const bool ok = mumps.factorize(K);
+    ++factorizations;
+    t_factor += fw.seconds();
+    if (o_.print_level > 1)
+      std::fprintf(stderr, "  factorize dw %.2e dc %.1e: ok %d, negative pivots %d (want %d), null %d\n", dw, delta_c, ok,
+                   mumps.negative_pivots(), m_, mumps.null_pivots());
+    if (!ok || mumps.null_pivots() > 0) return -1;
+    return mumps.negative_pivots() == m_ ? 1 : 0;
+  };
+  // Inertia correction (Ipopt's rule, Wachter & Biegler 2006 Alg. IC): the smallest dw >= floor
+  // in {floor, delta_last / 3, x8, ...} giving the inertia of a local minimizer; dc > 0 only if
+  // a pivot vanishes. Returns dw, or -1 if none was found.
+  auto factorize_with_inertia = [&](double floor) {
+    int ok = factorize(floor);
+    if (ok < 0 && delta_c == 0) delta_c = 1e-8, ok = factorize(floor);
+    if (ok == 1) return floor;
+    // A dw far above the energy's curvature that still gives the wrong inertia means that J is
+    // (nearly) rank deficient: then regularize the constraint block too (dc up to 1e-4).
+    for (;;) {
+      double dw = std::max(floor, delta_last == 0 ? 1e-4 : std::max(1e-20, delta_last / 3));
+      for (int tries = 0; (ok = factorize(dw)) != 1; ++tries) {
+        if (dw > 1e6 * diag_scale || tries > 40) break;
+        dw *= delta_last == 0 ? 100 : 8;
+      }
+      if (ok == 1) {
+        delta_last = dw;
+        return dw;
+      }
+      if (delta_c >= 1e-4) return -1.0;
+      delta_c = delta_c == 0 ? 1e-8 : 100 * delta_c;
+    }
+  };
+  // The exact Hessian if it has the inertia of a minimizer (with dw = floor), else (homotopy
+  // only) the row-projected one, else inertia correction.
+  auto factorize_exact_or_projected = [&](double floor, double& dw, bool& projected, bool allow_projection) {
+    projected = false;
+    dw = floor;
+    assemble(false);
+    int ok = factorize(floor);
+    if (ok < 0 && delta_c == 0) delta_c = 1e-8, ok = factorize(floor);
+    if (ok == 1) return true;
+    if (!rows_curv_.empty() && allow_projection) {
+      projected = true;
+      assemble(true);
+      if (factorize(floor) == 1) return true;
+    }
+    dw = factorize_with_inertia(floor);
+    return dw >= 0;
+  };
+  // K [dx; y] = [rx; rc] with the current factorization.
+  auto kkt_solve = [&](const Eigen::VectorXd& rx, const Eigen::VectorXd& rc, Eigen::VectorXd& dx,
+                       Eigen::VectorXd& y) {
+    Eigen::VectorXd rhs(n_ + m_);
+    for (int k = 0; k < n_; ++k) rhs[kkt_.pos[k]] = rx[k];
+    for (int r = 0; r < m_; ++r) rhs[kkt_.pos[n_ + r]] = rc[r];
+    const Eigen::VectorXd sol = mumps.solve(rhs);
+    dx.resize(n_), y.resize(m_);
+    for (int k = 0; k < n_; ++k) dx[k] = sol[kkt_.pos[k]];
+    for (int r = 0; r < m_; ++r) y[r] = sol[kkt_.pos[n_ + r]];
+    return dx.allFinite() && y.allFinite();
+  };
+  auto trace = [&](const char* phase, double E, double primal, double dual, double dw, double step, bool proj) {
+    if (o_.print_level > 0)
+      std::fprintf(stderr, "newton %-8s %4d  E %.6e  |g| %.2e  dual %.2e  dw %.1e %s step %.3g  t %.2f (factor %.2f, %d; project %.2f)\n",
+                   phase, iterations, E, primal, dual, dw, proj ? "P" : "-", step, total.seconds(), t_factor, factorizations, t_project);
+  };
+
+  double E = energy(xfull);
+  constraints(xfull, g);
+  g0 = g;
+
+  // Least-squares multipliers at the start (as Ipopt): [I J^T; J 0] [d; lambda] = [-grad; 0];
+  // zero at the input of planarize (grad E = 0 there), not at a warm start.
+  gradient(xfull, grad);
+  if (m_ > 0 && grad.lpNorm<Eigen::Infinity>() > 0) {
+    jacobian(xfull);
+    std::fill(base.begin(), base.end(), 0.0);
+    for (std::size_t k = 0; k < jac_slot_.size(); ++k)
+      if (jac_slot_[k] >= 0) base[jac_slot_[k]] += jac_values_[k];
+    Eigen::VectorXd d, y;
+    if (factorize(1.0) >= 0 && kkt_solve(-grad, Eigen::VectorXd::Zero(m_), d, y) &&
+        y.lpNorm<Eigen::Infinity>() <= 1e3)
+      lambda = y;
+  }
+
+  // Phase 1, homotopy on the planarity residual (ours): the constraints g(x) = s g(x_0) with s
+  // going from 1 (solved by the start, multipliers 0, W = Hess E) to 0, one Newton step per
+  // value of s, the step in s adapted from the contraction of the simplified Newton
+  // correction (Deuflhard, "Newton Methods for Nonlinear Problems", Sec. 5.1).
+  double s = m_ > 0 && g0.lpNorm<Eigen::Infinity>() > o_.constraint_tolerance ? 1.0 : 0.0;
+  double ds = 0.25;
+  while (s > 0 && iterations < o_.max_iterations) {
+    if (o_.time_limit > 0 && total.seconds() > o_.time_limit) break;
+    gradient(xfull, grad);
+    jacobian(xfull);
+    double dw = 0;
+    bool projected = false;
+    if (!factorize_exact_or_projected(0.0, dw, projected, true)) break;
+    bool moved = false;
+    for (int retry = 0; retry < kHomotopyRetries && ds > 1e-8; ++retry) {
+      const double s_new = std::max(0.0, s - ds);
+      Eigen::VectorXd dx, lp;
+      if (!kkt_solve(-grad, -(g - s_new * g0), dx, lp)) break;
+      Eigen::VectorXd x1 = x + dx;
+      set_point(trial_full, x1);
+      Eigen::VectorXd grad1, g1;
+      gradient(trial_full, grad1);
+      constraints(trial_full, g1);
+      const std::vector<double> jac_saved = jac_values_;
+      jacobian(trial_full);
+      const Eigen::VectorXd fx = grad1 + jt(lp);
+      jac_values_ = jac_saved;
+      Eigen::VectorXd cx, cy;
+      const bool finite = kkt_solve(-fx, -(g1 - s_new * g0), cx, cy);
+      const double theta = finite ? cx.norm() / std::max(dx.norm(), 1e-300) : HUGE_VAL;
+      if (theta <= 0.5) {
+        x = x1 + cx;
+        lambda = lp + cy;
+        set_point(xfull, x);
+        E = energy(xfull);
+        constraints(xfull, g);
+        s = s_new;
+        ds = std::min(1.0, ds * std::clamp(std::sqrt(0.125 / std::max(theta, 1e-12)), 0.5, 4.0));
+        moved = true;
+        break;
+      }
+      ds *= std::clamp(0.5 * std::sqrt(0.125 / theta), 0.05, 0.5);
+    }
+    ++iterations;
+    trace("homotopy", E, (g - s * g0).lpNorm<Eigen::Infinity>(), 0, dw, 1 - s, projected);
+    progress_("optimize", -1, "homotopy s = " + std::to_string(s));
+    if (!moved) break;  // continue with the plain SQP from here
+  }
+
+  // Phase 2, SQP on the problem itself (s = 0). No projected Hessians here: with them the
+  // iteration can converge to a saddle point (measured on a twisted 8 x 8 grid).
+  for (;; ++iterations) {
+    gradient(xfull, grad);
+    jacobian(xfull);
+    const Eigen::VectorXd dual = grad + jt(lambda);
+    const double primal_inf = m_ ? g.lpNorm<Eigen::Infinity>() : 0.0;
+    const double dual_inf = n_ ? dual.lpNorm<Eigen::Infinity>() : 0.0;
+    const double lambda_max = m_ ? lambda.lpNorm<Eigen::Infinity>() : 0.0;
+    {
+      std::ostringstream os;
+      os.precision(3);
+      os << "iteration " << iterations << ": energy " << E << ", violation " << primal_inf << ", dual " << dual_inf;
+      progress_("optimize", -1, os.str());
+    }
+    if (primal_inf <= o_.constraint_tolerance && dual_inf <= o_.tolerance * std::max(1.0, lambda_max)) {
+      converged = true;
+      status = "solved";
+      break;
+    }
+    if (iterations >= o_.max_iterations) break;
+    if (o_.time_limit > 0 && total.seconds() > o_.time_limit) {
+      status = "stopped (time limit)";
+      break;
+    }
+    double dw = 0;
+    bool projected = false;
+    if (!factorize_exact_or_projected(mu_lm, dw, projected, false)) {
+      status = "inertia correction failed";
+      break;
+    }
+
+    const double g1 = m_ ? g.lpNorm<1>() : 0.0;
+    Eigen::VectorXd dx, lambda_plus, xt;
+    double alpha = 1, e_t = 0, phi = 0, dphi = 0;
+    bool accepted = false, failed = false;
+    auto try_point = [&](const Eigen::VectorXd& xp, double& e_p) {
+      set_point(trial_full, xp);
+      e_p = energy(trial_full);
+      constraints(trial_full, g_trial);
+      return e_p + nu * (m_ ? g_trial.lpNorm<1>() : 0.0);
+    };
+    // Full steps with growing regularization (Levenberg-Marquardt-like: a larger dw bends the
+    // step towards the projected gradient and shortens it), then backtracking on the last one.
+    for (int attempt = 0;; ++attempt) {
+      // Newton step and new multipliers: [W J^T; J 0] [dx; lambda+] = [-grad; -g].
+      if (!kkt_solve(-grad, -g, dx, lambda_plus)) {
+        failed = true;
+        break;
+      }
+      // l1 merit phi = E + nu |g|_1; nu large enough for a descent direction (Nocedal &
+      // Wright Eq. 18.36 with rho = 0.5).
+      const double slope_e = grad.dot(dx);
+      const double curv = curvature(dx) + dw * dx.squaredNorm();
+      if (g1 > 0) nu = std::max(nu, (slope_e + 0.5 * std::max(0.0, curv)) / (0.5 * g1));
+      nu = std::max(nu, 1.1 * (m_ ? lambda_plus.lpNorm<Eigen::Infinity>() : 0.0));
+      phi = E + nu * g1;
+      dphi = slope_e - nu * g1;
+      xt = x + dx;
+      const double phi_t = try_point(xt, e_t);
+      if (std::isfinite(phi_t) && phi_t <= phi + 1e-4 * dphi) {
+        accepted = true;
+        break;
+      }
+      if (m_ > 0) {
+        // Second-order correction: the same matrix, constraint right-hand side g(x + dx).
+        Eigen::VectorXd corr, unused;
+        const bool finite = kkt_solve(Eigen::VectorXd::Zero(n_), -g_trial, corr, unused);
+        const Eigen::VectorXd xs = xt + corr;
+        double e_s = 0;
+        const double phi_s = finite ? try_point(xs, e_s) : HUGE_VAL;
+        if (std::isfinite(phi_s) && phi_s <= phi + 1e-4 * dphi) {
+          xt = xs, e_t = e_s, accepted = true;
+          break;
+        }
+      }
+      if (attempt >= kRegularizedRetries) break;
+      mu_lm = std::max(4 * mu_lm, std::max(dw, 1e-4));
+      dw = std::max(dw, mu_lm);
+      if (factorize(dw) != 1) break;
+    }
+    if (failed) {
+      status = "step computation failed";
+      break;
+    }
+    if (accepted) {
+      mu_lm = mu_lm > 1e-8 ? mu_lm / 4 : 0;
+    } else {
+      for (int ls = 0; ls < 60; ++ls) {
+        alpha *= 0.5;
+        xt = x + alpha * dx;
+        const double phi_t = try_point(xt, e_t);
+        if (std::isfinite(phi_t) && phi_t <= phi + 1e-4 * alpha * dphi) {
+          accepted = true;
+          break;
+        }
+        if (alpha * dx.lpNorm<Eigen::Infinity>() < 1e-16) break;
+      }
+    }
+    if (!accepted) {
+      status = "line search failed";
+      break;
+    }
+    trace("sqp", E, primal_inf, dual_inf, dw, alpha, projected);
+    x = xt;
+    set_point(xfull, x);
+    E = e_t;
+    g = g_trial;
+    lambda += alpha * (lambda_plus - lambda);
+    if (alpha == 1) delta_c = 0;
+  }
+
+  res.iterations = iterations;
+  res.x = xfull;
+  res.success = converged;
+  res.status = status;
+  res.status_code = converged ? 0 : 1;
+  res.objective = E;
+  res.max_violation = p_.max_violation(xfull.data());
+  res.seconds_total = total.seconds();
+  res.seconds_function = fcn_;
+  res.seconds_optimizer = res.seconds_total - fcn_;
+  for (const auto& t : p_.terms) res.term_values.push_back({t.term->name(), t.term->value(xfull.data())});
+  progress_("optimize", 1, status + " after " + std::to_string(res.iterations) + " Newton iterations");
+  return res;
+}
+
+}  // namespace
+
+SolveResult solve_newton(const Problem& problem, const SolverOptions& options, Progress& progress) {
+  Sqp sqp(problem, options, progress);
+  return sqp.run();
+}
+
+// ---------------------------------------------------------------- dispatch
+
+SolveResult solve(const Problem& problem, const SolverOptions& options, Progress& progress) {
+  if (options.method == SolverMethod::Ipopt) return solve_ipopt(problem, options, progress);
+  std::string why;
+  const auto reduced = eliminate_planes(problem, why);
+  SolveResult newton;
+  if (reduced) {
+    SolverOptions capped = options;
+    if (options.method == SolverMethod::Auto)
+      capped.max_iterations = std::min(options.max_iterations, kAutoNewtonIterations);
+    newton = solve_newton(reduced->problem, capped, progress);
+    newton.x = restore_planes(problem, *reduced, newton.x);
+    newton.max_violation = problem.max_violation(newton.x.data());
+    newton.term_values.clear();
+    for (const auto& t : problem.terms) newton.term_values.push_back({t.term->name(), t.term->value(newton.x.data())});
+    if (newton.success || options.method == SolverMethod::Newton) return newton;
+    why = "Newton stopped: " + newton.status + " after " + std::to_string(newton.iterations) + " iterations";
+  } else if (options.method == SolverMethod::Newton) {
+    newton.x = problem.start;
+    newton.method = "newton";
+    newton.status = "Newton does not apply: " + why;
+    newton.max_violation = problem.max_violation(newton.x.data());
+    return newton;
+  }
+  progress("optimize", -1, "Ipopt (" + why + ")");
+  SolveResult r = solve_ipopt(problem, options, progress);
+  r.method_note = why;
+  if (reduced) {
+    r.newton_iterations = newton.iterations;
+    r.seconds_total += newton.seconds_total;
+    r.seconds_function += newton.seconds_function;
+    r.seconds_optimizer += newton.seconds_optimizer;
+  }
+  return r;
+}
+
+}  // namespace facet::vtpi
