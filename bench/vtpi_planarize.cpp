@@ -5,7 +5,8 @@
 //   facet_bench_vtpi_planarize scaling [DATA]  HHH on quads of growing size (fandisk, fertility,
 //                                               gear, sword, plus generated grids)
 //   facet_bench_vtpi_planarize mesh FILE [PRESET]
-// Options after the mode: --warm-start N (default: the library's), --time-limit S.
+// Options after the mode: --warm-start N (default: the library's), --time-limit S,
+// --solver auto|newton|ipopt (default auto: Newton on the points-only form, Ipopt on failure).
 // Prints one Markdown row per run; figures go into the issue note with the machine.
 #include <cstdio>
 #include <cstring>
@@ -26,11 +27,12 @@ namespace {
 
 int g_warm = -1;
 double g_time_limit = 0;
+vtpi::SolverMethod g_method = vtpi::SolverMethod::Auto;
 
 void header() {
   std::printf("| mesh | faces | preset | normals | warm start | iterations | t_opt (s) | t_fcn (s) | "
-              "t_total (s) | delta max before | delta max after | mean / max displacement (%% diag) | status |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "t_total (s) | delta max before | delta max after | mean / max displacement (%% diag) | solver | status |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
 }
 
 void run(const std::string& name, const PolyMesh& mesh, const std::string& preset, vtpi::NormalInit normals) {
@@ -40,15 +42,16 @@ void run(const std::string& name, const PolyMesh& mesh, const std::string& prese
   o.normals = normals;
   if (g_warm >= 0) o.warm_start_sweeps = g_warm;
   o.solver.time_limit = g_time_limit;
+  o.solver.method = g_method;
   Stopwatch clock;
   const auto r = vtpi::planarize(mesh, o, Progress::none());
   const double total = clock.seconds();
-  std::printf("| %s | %zu | %s | %s | %d | %d | %.2f | %.2f | %.2f | %.5f | %.2e | %.3f / %.2f | %s |\n",
+  std::printf("| %s | %zu | %s | %s | %d | %d | %.2f | %.2f | %.2f | %.5f | %.2e | %.3f / %.2f | %s | %s |\n",
               name.c_str(), mesh.n_faces(), preset.c_str(),
               normals == vtpi::NormalInit::Midpoint ? "midpoint" : "standard", r.warm_start_sweeps,
               r.iterations, r.seconds_optimizer, r.seconds_function, total,
               vtpi::worst_planarity(r.before), vtpi::worst_planarity(r.after),
-              100 * r.displacement.mean, 100 * r.displacement.max, r.status.c_str());
+              100 * r.displacement.mean, 100 * r.displacement.max, r.solve.method.c_str(), r.status.c_str());
   std::fflush(stdout);
 }
 
@@ -60,6 +63,10 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--warm-start") && i + 1 < argc) g_warm = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--time-limit") && i + 1 < argc) g_time_limit = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--solver") && i + 1 < argc) {
+      const std::string m = argv[++i];
+      g_method = m == "ipopt" ? vtpi::SolverMethod::Ipopt : m == "newton" ? vtpi::SolverMethod::Newton : vtpi::SolverMethod::Auto;
+    }
     else pos.push_back(argv[i]);
   }
   try {

@@ -422,7 +422,7 @@ SolveResult Sqp::run() {
                  static_cast<long>(kkt_.K.nonZeros()));
   double* K = kkt_.K.valuePtr();
   std::vector<double> base(kkt_.K.nonZeros());
-  double delta_last = 0, delta_c = 0, nu = 0, mu_lm = 0, t_factor = 0, t_project = 0;
+  double delta_last = 0, delta_c = 0, mu_lm = 0, t_factor = 0, t_project = 0;
   int factorizations = 0, iterations = 0;
   bool converged = false;
   std::string status = "maximum number of iterations exceeded";
@@ -493,7 +493,7 @@ SolveResult Sqp::run() {
     const bool ok = mumps.factorize(K);
     ++factorizations;
     t_factor += fw.seconds();
-    if (o_.print_level > 1)
+    if (o_.print_level > 5)
       std::fprintf(stderr, "  factorize dw %.2e dc %.1e: ok %d, negative pivots %d (want %d), null %d\n", dw, delta_c, ok,
                    mumps.negative_pivots(), m_, mumps.null_pivots());
     if (!ok || mumps.null_pivots() > 0) return -1;
@@ -624,6 +624,8 @@ SolveResult Sqp::run() {
     if (!moved) break;  // continue with the plain SQP from here
   }
 
+  std::vector<std::pair<double, double>> filter;  // (theta, E) pairs
+  double theta_max = -1, theta_min = 0;
   // Phase 2, SQP on the problem itself (s = 0). No projected Hessians here: with them the
   // iteration can converge to a saddle point (measured on a twisted 8 x 8 grid).
   for (;; ++iterations) {
@@ -657,14 +659,27 @@ SolveResult Sqp::run() {
     }
 
     const double g1 = m_ ? g.lpNorm<1>() : 0.0;
+    if (theta_max < 0) theta_max = 1e4 * std::max(1.0, g1), theta_min = 1e-4 * std::max(1.0, g1);
     Eigen::VectorXd dx, lambda_plus, xt;
-    double alpha = 1, e_t = 0, phi = 0, dphi = 0;
-    bool accepted = false, failed = false;
+    double alpha = 1, e_t = 0, th_t = 0, slope_e = 0;
+    bool accepted = false, failed = false, f_type = false;
     auto try_point = [&](const Eigen::VectorXd& xp, double& e_p) {
       set_point(trial_full, xp);
       e_p = energy(trial_full);
       constraints(trial_full, g_trial);
-      return e_p + nu * (m_ ? g_trial.lpNorm<1>() : 0.0);
+      return m_ ? g_trial.lpNorm<1>() : 0.0;
+    };
+    // Filter acceptance (Wachter & Biegler 2006, Sec. 2.3): a trial point must not be dominated
+    // by the filter, and either reduce the violation theta = |g|_1 or the energy enough; where
+    // the step is a descent direction for E and theta is small (the switching condition),
+    // Armijo on E instead.
+    auto acceptable = [&](double e, double th, double a) {
+      if (!std::isfinite(e) || !std::isfinite(th) || th > theta_max) return false;
+      for (const auto& [fth, fe] : filter)
+        if (th >= fth && e >= fe) return false;
+      f_type = slope_e < 0 && a * std::pow(-slope_e, 2.3) > std::pow(g1, 1.1) && g1 <= theta_min;
+      if (f_type) return e <= E + 1e-4 * a * slope_e;
+      return th <= (1 - 1e-5) * g1 || e <= E - 1e-8 * g1;
     };
     // Full steps with growing regularization (Levenberg-Marquardt-like: a larger dw bends the
     // step towards the projected gradient and shortens it), then backtracking on the last one.
@@ -674,30 +689,24 @@ SolveResult Sqp::run() {
         failed = true;
         break;
       }
-      // l1 merit phi = E + nu |g|_1; nu large enough for a descent direction (Nocedal &
-      // Wright Eq. 18.36 with rho = 0.5).
-      const double slope_e = grad.dot(dx);
-      const double curv = curvature(dx) + dw * dx.squaredNorm();
-      if (g1 > 0) nu = std::max(nu, (slope_e + 0.5 * std::max(0.0, curv)) / (0.5 * g1));
-      nu = std::max(nu, 1.1 * (m_ ? lambda_plus.lpNorm<Eigen::Infinity>() : 0.0));
-      phi = E + nu * g1;
-      dphi = slope_e - nu * g1;
+      slope_e = grad.dot(dx);
       xt = x + dx;
-      const double phi_t = try_point(xt, e_t);
-      if (std::isfinite(phi_t) && phi_t <= phi + 1e-4 * dphi) {
+      th_t = try_point(xt, e_t);
+      if (acceptable(e_t, th_t, 1.0)) {
         accepted = true;
         break;
       }
-      if (m_ > 0) {
+      if (m_ > 0 && th_t >= g1) {
         // Second-order correction: the same matrix, constraint right-hand side g(x + dx).
         Eigen::VectorXd corr, unused;
-        const bool finite = kkt_solve(Eigen::VectorXd::Zero(n_), -g_trial, corr, unused);
-        const Eigen::VectorXd xs = xt + corr;
-        double e_s = 0;
-        const double phi_s = finite ? try_point(xs, e_s) : HUGE_VAL;
-        if (std::isfinite(phi_s) && phi_s <= phi + 1e-4 * dphi) {
-          xt = xs, e_t = e_s, accepted = true;
-          break;
+        if (kkt_solve(Eigen::VectorXd::Zero(n_), -g_trial, corr, unused)) {
+          const Eigen::VectorXd xs = xt + corr;
+          double e_s = 0;
+          const double th_s = try_point(xs, e_s);
+          if (acceptable(e_s, th_s, 1.0)) {
+            xt = xs, e_t = e_s, th_t = th_s, accepted = true;
+            break;
+          }
         }
       }
       if (attempt >= kRegularizedRetries) break;
@@ -715,14 +724,15 @@ SolveResult Sqp::run() {
       for (int ls = 0; ls < 60; ++ls) {
         alpha *= 0.5;
         xt = x + alpha * dx;
-        const double phi_t = try_point(xt, e_t);
-        if (std::isfinite(phi_t) && phi_t <= phi + 1e-4 * alpha * dphi) {
+        th_t = try_point(xt, e_t);
+        if (acceptable(e_t, th_t, alpha)) {
           accepted = true;
           break;
         }
         if (alpha * dx.lpNorm<Eigen::Infinity>() < 1e-16) break;
       }
     }
+    if (accepted && !f_type) filter.push_back({(1 - 1e-5) * g1, E - 1e-8 * g1});
     if (!accepted) {
       status = "line search failed";
       break;
