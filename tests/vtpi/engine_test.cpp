@@ -59,7 +59,7 @@ TEST(VtpiDerivatives, CoplanarityConstraints) {
   EXPECT_EQ(c.rows(), 0 + 1 + 2 + 4);
   for (int trial = 0; trial < 3; ++trial) expect_ok(check_block(c, random_x(r, kLayout)), "C_coplanar");
   // Zero exactly on coplanar points, and the distance of the 4th point from the reference
-  // triangle's plane when that triangle keeps its start area.
+  // triangle's plane over sqrt(A) when that triangle keeps its start area A (here A = 1).
   std::vector<double> x(kLayout.size(), 0.0);
   const double flat[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.3, 0.4, 0}};
   for (int j = 0; j < 4; ++j)

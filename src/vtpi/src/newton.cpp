@@ -101,6 +101,9 @@ namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
 
+/// Largest Levenberg-Marquardt regularization, relative to the energy's curvature.
+constexpr double kMaxRegularization = 1e3;
+
 /// Full steps tried with growing regularization before backtracking.
 constexpr int kRegularizedRetries = 4;
 /// Iteration cap of the Newton attempt in SolverMethod::Auto before Ipopt takes over.
@@ -502,14 +505,15 @@ SolveResult Sqp::run() {
   // Inertia correction (Ipopt's rule, Wachter & Biegler 2006 Alg. IC): the smallest dw >= floor
   // in {floor, delta_last / 3, x8, ...} giving the inertia of a local minimizer; dc > 0 only if
   // a pivot vanishes. Returns dw, or -1 if none was found.
-  auto factorize_with_inertia = [&](double floor) {
-    int ok = factorize(floor);
-    if (ok < 0 && delta_c == 0) delta_c = 1e-8, ok = factorize(floor);
-    if (ok == 1) return floor;
-    // A dw far above the energy's curvature that still gives the wrong inertia means that J is
-    // (nearly) rank deficient: then regularize the constraint block too (dc up to 1e-4).
+  // Inertia correction once dw = floor has failed (Ipopt's rule, Wachter & Biegler 2006,
+  // Alg. IC): dw = max(floor, delta_last / 3), then x8 (x100 the first time) until the inertia
+  // is that of a minimizer. A dw far above the energy's curvature that still fails means that
+  // J is (nearly) rank deficient: then the constraint block is regularized too (dc up to 1e-4).
+  // Returns dw, or -1.
+  auto inertia_search = [&](double floor) {
     for (;;) {
       double dw = std::max(floor, delta_last == 0 ? 1e-4 : std::max(1e-20, delta_last / 3));
+      int ok = 0;
       for (int tries = 0; (ok = factorize(dw)) != 1; ++tries) {
         if (dw > 1e6 * diag_scale || tries > 40) break;
         dw *= delta_last == 0 ? 100 : 8;
@@ -522,21 +526,24 @@ SolveResult Sqp::run() {
       delta_c = delta_c == 0 ? 1e-8 : 100 * delta_c;
     }
   };
-  // The exact Hessian if it has the inertia of a minimizer (with dw = floor), else (homotopy
-  // only) the row-projected one, else inertia correction.
-  auto factorize_exact_or_projected = [&](double floor, double& dw, bool& projected, bool allow_projection) {
+  // The exact Hessian with dw = floor if it has the inertia of a minimizer (not tried when
+  // `skip_exact`), else (homotopy only) the row-projected one, else inertia correction.
+  auto factorize_exact_or_projected = [&](double floor, double& dw, bool& projected, bool allow_projection,
+                                          bool skip_exact) {
     projected = false;
     dw = floor;
     assemble(false);
-    int ok = factorize(floor);
-    if (ok < 0 && delta_c == 0) delta_c = 1e-8, ok = factorize(floor);
-    if (ok == 1) return true;
+    if (!skip_exact) {
+      int ok = factorize(floor);
+      if (ok < 0 && delta_c == 0) delta_c = 1e-8, ok = factorize(floor);
+      if (ok == 1) return true;
+    }
     if (!rows_curv_.empty() && allow_projection) {
       projected = true;
       assemble(true);
       if (factorize(floor) == 1) return true;
     }
-    dw = factorize_with_inertia(floor);
+    dw = inertia_search(floor);
     return dw >= 0;
   };
   // K [dx; y] = [rx; rc] with the current factorization.
@@ -587,7 +594,7 @@ SolveResult Sqp::run() {
     jacobian(xfull);
     double dw = 0;
     bool projected = false;
-    if (!factorize_exact_or_projected(0.0, dw, projected, true)) break;
+    if (!factorize_exact_or_projected(0.0, dw, projected, true, false)) break;
     bool moved = false;
     for (int retry = 0; retry < kHomotopyRetries && ds > 1e-8; ++retry) {
       const double s_new = std::max(0.0, s - ds);
@@ -653,7 +660,7 @@ SolveResult Sqp::run() {
     }
     double dw = 0;
     bool projected = false;
-    if (!factorize_exact_or_projected(mu_lm, dw, projected, false)) {
+    if (!factorize_exact_or_projected(mu_lm, dw, projected, false, false)) {
       status = "inertia correction failed";
       break;
     }
@@ -710,7 +717,8 @@ SolveResult Sqp::run() {
         }
       }
       if (attempt >= kRegularizedRetries) break;
-      mu_lm = std::max(4 * mu_lm, std::max(dw, 1e-4));
+      if (mu_lm >= kMaxRegularization * diag_scale) break;  // then backtracking
+      mu_lm = std::min(std::max(4 * mu_lm, std::max(dw, 1e-4)), kMaxRegularization * diag_scale);
       dw = std::max(dw, mu_lm);
       if (factorize(dw) != 1) break;
     }

@@ -152,7 +152,9 @@ CoplanarityConstraints::CoplanarityConstraints(Layout layout,
             if (const double s = area2(pts[a], pts[b], pts[c]); s > top) top = s, best = {a, b, c};
     }
     const double area = area2(pts[best[0]], pts[best[1]], pts[best[2]]);
-    const double scale = area > 0 ? 1.0 / area : 1.0;
+    // Divided by A^(3/2): the distance relative to the reference triangle's size, so that the
+    // constraint tolerance means relative planarity whatever the panel size.
+    const double scale = area > 0 ? 1.0 / (area * std::sqrt(area)) : 1.0;
     for (int m = 0; m < k; ++m)
       if (m != best[0] && m != best[1] && m != best[2])
         rows_.push_back({{pts[best[0]], pts[best[1]], pts[best[2]], pts[m]}, scale});

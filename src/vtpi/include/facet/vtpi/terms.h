@@ -54,17 +54,17 @@ class UnitNormalConstraints : public ConstraintBlock {
 
 /// The points-only form of C_int for planes that carry no energy of their own: the points of
 /// each plane are coplanar (the normals and offsets eliminated). A plane with k >= 4 points
-/// gets k - 3 rows V(x_a, x_b, x_c, x_m) / A_abc: the signed volume (times 6) of the tetrahedron
-/// on the plane's reference triangle (a, b, c) and one more point m, over the reference
-/// triangle's doubled area at the start, i.e. the distance of x_m from the plane through the
-/// reference triangle. The reference triangle is the plane's largest-area corner triple at the
+/// gets k - 3 rows V(x_a, x_b, x_c, x_m) / A_abc^(3/2): the signed volume (times 6) of the
+/// tetrahedron on the plane's reference triangle (a, b, c) and one more point m, over the
+/// reference triangle's doubled area A at the start to the power 3/2, i.e. the distance of x_m
+/// from the plane through the reference triangle relative to the triangle's size sqrt(A). The reference triangle is the plane's largest-area corner triple at the
 /// start (planes with up to 12 points; else corners 0, k/3, 2k/3). Planes with <= 3 points
 /// give no rows. Used by the Newton solver (facet/vtpi/newton.h).
 class CoplanarityConstraints : public ConstraintBlock {
  public:
   struct Row {
     std::array<int, 4> point;  ///< a, b, c, m
-    double scale = 1;          ///< 1 / A_abc
+    double scale = 1;          ///< A_abc^(-3/2)
   };
   /// `start` holds the points (3 per point, layout.point(j)) the reference triangles come from.
   CoplanarityConstraints(Layout layout, const std::vector<std::vector<int>>& plane_points,
