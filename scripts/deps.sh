@@ -9,6 +9,7 @@ PACKAGES=(
   libopenmesh-dev          # PolyMesh/TriMesh and mesh I/O
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev  # AABB trees, exact predicates, VSA
   coinor-libipopt-dev      # Ipopt 3.11 with MUMPS (QCQP solver of Part I/II)
+  libmumps-seq-dev         # MUMPS itself, used directly by the VTPI Newton path
   libopenblas0-pthread     # optimized BLAS for MUMPS (see shared/notes/measurements.md)
   libcli11-dev             # argument parsing
   nlohmann-json3-dev       # reports, .zome.json

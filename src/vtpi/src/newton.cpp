@@ -526,18 +526,15 @@ SolveResult Sqp::run() {
       delta_c = delta_c == 0 ? 1e-8 : 100 * delta_c;
     }
   };
-  // The exact Hessian with dw = floor if it has the inertia of a minimizer (not tried when
-  // `skip_exact`), else (homotopy only) the row-projected one, else inertia correction.
-  auto factorize_exact_or_projected = [&](double floor, double& dw, bool& projected, bool allow_projection,
-                                          bool skip_exact) {
+  // The exact Hessian with dw = floor if it has the inertia of a minimizer, else (homotopy
+  // only) the row-projected one, else inertia correction.
+  auto factorize_exact_or_projected = [&](double floor, double& dw, bool& projected, bool allow_projection) {
     projected = false;
     dw = floor;
     assemble(false);
-    if (!skip_exact) {
-      int ok = factorize(floor);
-      if (ok < 0 && delta_c == 0) delta_c = 1e-8, ok = factorize(floor);
-      if (ok == 1) return true;
-    }
+    int ok = factorize(floor);
+    if (ok < 0 && delta_c == 0) delta_c = 1e-8, ok = factorize(floor);
+    if (ok == 1) return true;
     if (!rows_curv_.empty() && allow_projection) {
       projected = true;
       assemble(true);
@@ -594,7 +591,7 @@ SolveResult Sqp::run() {
     jacobian(xfull);
     double dw = 0;
     bool projected = false;
-    if (!factorize_exact_or_projected(0.0, dw, projected, true, false)) break;
+    if (!factorize_exact_or_projected(0.0, dw, projected, true)) break;
     bool moved = false;
     for (int retry = 0; retry < kHomotopyRetries && ds > 1e-8; ++retry) {
       const double s_new = std::max(0.0, s - ds);
@@ -660,7 +657,7 @@ SolveResult Sqp::run() {
     }
     double dw = 0;
     bool projected = false;
-    if (!factorize_exact_or_projected(mu_lm, dw, projected, false, false)) {
+    if (!factorize_exact_or_projected(mu_lm, dw, projected, false)) {
       status = "inertia correction failed";
       break;
     }
