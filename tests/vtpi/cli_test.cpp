@@ -118,3 +118,24 @@ TEST(VtpiCli, DualizeVtpiAndTpi) {
   EXPECT_GT(rep["tpi"]["singular_faces"].get<int>(), 0);
   EXPECT_FALSE(std::filesystem::exists(dir / "ct.obj"));
 }
+
+TEST(VtpiCli, SolverChoiceIsReported) {
+  TempDir dir;
+  ASSERT_EQ(run_cli("generate quad-grid -r 6 -q -o " + q(dir / "grid.obj")).exit_code, 0);
+  for (const std::string method : {"newton", "ipopt"}) {
+    auto r = run_cli("planarize " + q(dir / "grid.obj") + " -o " + q(dir / (method + ".obj")) + " --solver " +
+                     method + " -q --report " + q(dir / "r.json"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto rep = read_json(dir / "r.json");
+    EXPECT_EQ(rep["solver"]["method"], method);
+    EXPECT_EQ(rep["options"]["solver"]["method"], method);
+    EXPECT_LT(facet::vtpi::worst_planarity(facet::planarity(facet::read_mesh(dir / (method + ".obj")))), 1e-9);
+  }
+  // dualize stays on Ipopt unless asked.
+  ASSERT_EQ(run_cli("generate icosphere -q -o " + q(dir / "s.obj")).exit_code, 0);
+  auto d = run_cli("dualize " + q(dir / "s.obj") + " -o " + q(dir / "d.obj") + " -q --report " + q(dir / "d.json"));
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_EQ(read_json(dir / "d.json")["solver"]["method"], "ipopt");
+  // A bad choice is a usage error.
+  EXPECT_EQ(run_cli("planarize " + q(dir / "grid.obj") + " -o " + q(dir / "x.obj") + " --solver cg").exit_code, 2);
+}
