@@ -117,19 +117,16 @@ constexpr int kHomotopyRetries = 12;
 class Kkt {
  public:
   int n = 0, m = 0;
-  std::vector<int> pos;   ///< KKT index (free variables, then constraint rows) -> position
   SpMat K;
-  std::vector<int> diag;  ///< slot of each position's diagonal
+  std::vector<int> diag;  ///< slot of each diagonal entry
 
-  /// pairs: lower-triangle (KKT index, KKT index) entries (KKT index: free variables, then
-  /// constraint rows). The positions are the identity: MUMPS orders and pivots itself.
+  /// pairs: lower-triangle entries (row, column) of the KKT index space (free variables, then
+  /// constraint rows); MUMPS orders and pivots itself.
   void build(int n_, int m_, const std::vector<std::pair<int, int>>& pairs) {
     n = n_, m = m_;
-    pos.resize(n + m);
-    for (int k = 0; k < n + m; ++k) pos[k] = k;
     std::vector<Eigen::Triplet<double>> e;
     e.reserve(pairs.size() + n + m);
-    for (const auto& [a, b] : pairs) e.emplace_back(std::max(pos[a], pos[b]), std::min(pos[a], pos[b]), 0.0);
+    for (const auto& [a, b] : pairs) e.emplace_back(std::max(a, b), std::min(a, b), 0.0);
     for (int k = 0; k < n + m; ++k) e.emplace_back(k, k, 0.0);
     K.resize(n + m, n + m);
     K.setFromTriplets(e.begin(), e.end());
@@ -139,10 +136,7 @@ class Kkt {
   }
 
   /// Slot of KKT entry (a, b) (either order).
-  int slot(int a, int b) const {
-    const int r = std::max(pos[a], pos[b]), c = std::min(pos[a], pos[b]);
-    return slot_at(r, c);
-  }
+  int slot(int a, int b) const { return slot_at(std::max(a, b), std::min(a, b)); }
 
  private:
   int slot_at(int r, int c) const {
@@ -491,8 +485,8 @@ SolveResult Sqp::run() {
   auto factorize = [&](double dw) {
     Stopwatch fw;
     std::copy(base.begin(), base.end(), K);
-    for (int k = 0; k < n_; ++k) K[kkt_.diag[kkt_.pos[k]]] += dw;
-    for (int r = 0; r < m_; ++r) K[kkt_.diag[kkt_.pos[n_ + r]]] -= delta_c;
+    for (int k = 0; k < n_; ++k) K[kkt_.diag[k]] += dw;
+    for (int r = 0; r < m_; ++r) K[kkt_.diag[n_ + r]] -= delta_c;
     const bool ok = mumps.factorize(K);
     ++factorizations;
     t_factor += fw.seconds();
@@ -547,12 +541,12 @@ SolveResult Sqp::run() {
   auto kkt_solve = [&](const Eigen::VectorXd& rx, const Eigen::VectorXd& rc, Eigen::VectorXd& dx,
                        Eigen::VectorXd& y) {
     Eigen::VectorXd rhs(n_ + m_);
-    for (int k = 0; k < n_; ++k) rhs[kkt_.pos[k]] = rx[k];
-    for (int r = 0; r < m_; ++r) rhs[kkt_.pos[n_ + r]] = rc[r];
+    for (int k = 0; k < n_; ++k) rhs[k] = rx[k];
+    for (int r = 0; r < m_; ++r) rhs[n_ + r] = rc[r];
     const Eigen::VectorXd sol = mumps.solve(rhs);
     dx.resize(n_), y.resize(m_);
-    for (int k = 0; k < n_; ++k) dx[k] = sol[kkt_.pos[k]];
-    for (int r = 0; r < m_; ++r) y[r] = sol[kkt_.pos[n_ + r]];
+    for (int k = 0; k < n_; ++k) dx[k] = sol[k];
+    for (int r = 0; r < m_; ++r) y[r] = sol[n_ + r];
     return dx.allFinite() && y.allFinite();
   };
   auto trace = [&](const char* phase, double E, double primal, double dual, double dw, double step, bool proj) {
