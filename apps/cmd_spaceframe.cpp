@@ -94,6 +94,8 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
   opts["close_distance"] = o.close_distance;
   opts["close_fraction"] = o.close_fraction;
   opts["merge_close"] = o.merge_distance;
+  opts["separation_rounds"] = o.separation_rounds;
+  opts["separation_margin"] = o.separation_margin;
   opts["planarity_tolerance"] = o.planarity_tolerance;
   opts["tolerance"] = o.solver.tolerance;
   opts["constraint_tolerance"] = o.solver.constraint_tolerance;
@@ -109,6 +111,10 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
   report["normalization_scale"] = r.normalization_scale;
   report["solver"]["active_set_rounds"] = r.rounds;
   report["solver"]["edge_rows_in_last_solve"] = r.edge_rows_used;
+  report["separation"] = {{"re_solves", r.separation_rounds},
+                          {"rows", r.separation_rows},
+                          {"intersecting_pairs_after_first_solve", r.separation_pairs_first},
+                          {"intersecting_pairs_after_last_solve", r.separation_pairs_last}};
   report["solver_accepted_without_optimality"] = r.accepted_without_optimality;
   report["polish"] = {{"max_node_move", r.polish_max_move},
                       {"max_constraint_violation_after", r.max_constraint_violation}};
@@ -325,6 +331,12 @@ void register_spaceframe(CLI::App& app) {
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_option("--merge-close", c->o.merge_distance,
                   "Merge adjacent dual nodes closer than D into one node and re-solve (0: off)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--separation-rounds", c->o.separation_rounds,
+                  "Re-solves with separation rows for the pairs the exact intersection test finds (0: off)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--separation-margin", c->o.separation_margin,
+                  "Margin of the separation rows, as a fraction of the offset")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_flag("--all-edge-rows", c->all_edge_rows,
                 "Give Ipopt every edge inequality from the start (default: added lazily)");

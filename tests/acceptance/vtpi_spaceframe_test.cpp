@@ -24,7 +24,8 @@ struct FrameRun {
 
 /// Runs `facet spaceframe` on ../shared/data/arch/NAME at an offset of `offset_in_edges` mean
 /// edge lengths, into `dir`.
-FrameRun run_frame(const std::string& name, double offset_in_edges, const test::TempDir& dir) {
+FrameRun run_frame(const std::string& name, double offset_in_edges, const test::TempDir& dir,
+                   const std::string& extra = "") {
   FrameRun run;
   const auto in = test::data_dir() / "arch" / name;
   const PolyMesh mesh = read_mesh(in);
@@ -33,7 +34,7 @@ FrameRun run_frame(const std::string& name, double offset_in_edges, const test::
   run.out = dir / "frame";
   char args[64];
   std::snprintf(args, sizeof args, " --offset %.6g --quiet", run.offset);
-  run.res = test::run_cli("spaceframe '" + in.string() + "' -o '" + run.out.string() + "'" + args);
+  run.res = test::run_cli("spaceframe '" + in.string() + "' -o '" + run.out.string() + "'" + args + extra);
   return run;
 }
 
@@ -60,21 +61,24 @@ void check_frame(const std::string& name, double offset_in_edges) {
   }
   EXPECT_EQ(v["intersections"]["dual_face_x_primal_triangle_pairs"].get<long>(), 0) << name;
   EXPECT_EQ(v["intersections"]["strut_x_face_pairs"].get<long>(), 0) << name;
+  EXPECT_EQ(report["separation"]["intersecting_pairs_after_last_solve"].get<long>(), 0) << name;
   const double t = report["times"]["optimize"].get<double>();
-  std::printf("[ spaceframe ] %s: %zu faces, H = %.4g, %d iterations, optimize %.2f s, total %.2f s\n",
-              name.c_str(), run.faces, H, report["solver"]["iterations"].get<int>(), t,
-              report["total_seconds"].get<double>());
-  // The dissertation: under 30 s per frame of 368-468 faces. The issue's goal is 10x better
-  // (3 s); on this shared 2-core machine the defaults give 2-4 s on rgs_Taut (see
-  // docs/spaceframe.md), so only the dissertation's bound is asserted and the time is printed.
+  std::printf("[ spaceframe ] %s: %zu faces, H = %.4g, %d iterations, %d separation re-solves, "
+              "optimize %.2f s, total %.2f s\n",
+              name.c_str(), run.faces, H, report["solver"]["iterations"].get<int>(),
+              report["separation"]["re_solves"].get<int>(), t, report["total_seconds"].get<double>());
+  // The dissertation: under 30 s per frame of 368-468 faces; the issue's goal is 10x better.
+  // Times depend on the machine's load, so none is asserted: they are printed here and
+  // measured in bench/ (iteration counts and CPU time in docs/spaceframe.md).
 }
 
-/// Known limitation (issue 4 note): on this design the optimized dual layer folds over struts.
-/// The command must then fail cleanly: exit 1, a report saying why, and the place named.
-void check_frame_fails_cleanly(const std::string& name, double offset_in_edges) {
+/// Without the separation loop (`--separation-rounds 0`, the dissertation's formulation alone)
+/// the dual layer of the Boonie designs folds over struts near the border (issue 4): the command
+/// must then fail cleanly: exit 1, a report saying why, and the place named.
+void check_frame_fails_cleanly(const std::string& name, double offset_in_edges, const std::string& extra) {
   SKIP_WITHOUT(name);
   test::TempDir dir;
-  const FrameRun run = run_frame(name, offset_in_edges, dir);
+  const FrameRun run = run_frame(name, offset_in_edges, dir, extra);
   const auto& res = run.res;
   const auto& out = run.out;
   ASSERT_EQ(res.exit_code, 1) << name << ": " << res.output;
@@ -92,4 +96,9 @@ void check_frame_fails_cleanly(const std::string& name, double offset_in_edges) 
 TEST(AcceptanceSpaceFrame, DosTriDome) { check_frame("dos_tri_dome.obj", 0.5); }
 TEST(AcceptanceSpaceFrame, RgsRuled) { check_frame("rgs_Ruled.ply", 0.5); }
 TEST(AcceptanceSpaceFrame, RgsTaut) { check_frame("rgs_Taut.ply", 0.4); }
-TEST(AcceptanceSpaceFrame, GdlBoonieBracedFailsCleanly) { check_frame_fails_cleanly("gdl_BoonieBraced.ply", 0.4); }
+// The Boonie designs need the separation loop (struts through dual faces near the border).
+TEST(AcceptanceSpaceFrame, GdlBoonieBraced) { check_frame("gdl_BoonieBraced.ply", 0.4); }
+TEST(AcceptanceSpaceFrame, GdlBoonieChaotic) { check_frame("gdl_BoonieChaotic.ply", 0.4); }
+TEST(AcceptanceSpaceFrame, GdlBoonieBracedWithoutSeparationFailsCleanly) {
+  check_frame_fails_cleanly("gdl_BoonieBraced.ply", 0.4, " --separation-rounds 0");
+}

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <cmath>
 #include <random>
 
 #include "facet/core/errors.h"
@@ -66,7 +67,9 @@ void expect_valid_frame(const PolyMesh& mesh, const SpaceFrameResult& r, const c
   const auto li = check_layer_intersections(mesh, r.dual, r.dual_face_vertex, r.struts);
   EXPECT_EQ(li.face_pairs, 0) << what << (li.examples.empty() ? "" : li.examples[0]);
   EXPECT_EQ(li.strut_hits, 0) << what << (li.examples.empty() ? "" : li.examples[0]);
-  if (synclastic) EXPECT_EQ(li.dual_self_pairs, 0) << what << (li.examples.empty() ? "" : li.examples[0]);
+  if (synclastic) {
+    EXPECT_EQ(li.dual_self_pairs, 0) << what << (li.examples.empty() ? "" : li.examples[0]);
+  }
   EXPECT_EQ(r.struts.size(), 3 * mesh.n_faces()) << what;
 }
 
@@ -103,6 +106,24 @@ TEST(SpaceFrameDerivatives, EdgeIntersection) {
   }
   EdgeIntersectionConstraints c(kLayout, rows);
   for (int trial = 0; trial < 4; ++trial) expect_ok(check_block(c, random_x(r)), "edge");
+}
+
+TEST(SpaceFrameDerivatives, Separation) {
+  Random r;
+  std::vector<PlaneSideConstraints::Row> rows;
+  for (int k = 0; k < 12; ++k)
+    rows.push_back({r.index(kLayout.planes), k % 3 == 0 ? -1 : r.index(kLayout.points), r.vec(), r.vec(),
+                    k % 2 ? 1.0 : -1.0});
+  PlaneSideConstraints c(kLayout, rows, 0.02);
+  for (int trial = 0; trial < 4; ++trial) expect_ok(check_block(c, random_x(r)), "separation");
+  // The value is sign * (n^T (y - v) - h).
+  std::vector<double> x = random_x(r), g(c.rows());
+  c.eval(x.data(), g.data());
+  const auto& w = rows[1];
+  double v = -x[kLayout.offset(w.plane)];
+  for (int d = 0; d < 3; ++d)
+    v += x[kLayout.normal(w.plane) + d] * (x[kLayout.point(w.point) + d] - w.anchor[d]);
+  EXPECT_NEAR(g[1], w.sign * v, 1e-14);
 }
 
 // Primal edge a -> b on z = 0 with the left triangle at y > 0 (counter-clockwise seen from +z):
@@ -166,6 +187,57 @@ TEST(SpaceFrame, ChecksDetectPenetration) {
   const auto li = check_layer_intersections(mesh, r.dual, r.dual_face_vertex, r.struts);
   EXPECT_GT(li.face_pairs + li.strut_hits, 0);
   EXPECT_FALSE(li.examples.empty());
+}
+
+namespace {
+/// A nearly flat, irregular roof: an n x n grid on [-1, 1]^2 with alternating diagonals, interior
+/// vertices jittered in the plane by up to `jitter` cells, z = h x y plus noise up to `noise`
+/// (a deterministic hash, the same on every platform with IEEE doubles and a correctly rounded
+/// sin). The three planes of a triangle are then nearly parallel (Section 3.1, problem 1), so
+/// the dual nodes slide sideways and the layer can fold over a neighbour's struts.
+PolyMesh jittered_roof(int n, double h, double jitter, double noise, int seed) {
+  auto r = [seed](int i, int j, int k) {
+    const double v = std::sin(12.9898 * i + 78.233 * j + 37.719 * (k + 3 * seed)) * 43758.5453;
+    return 2 * (v - std::floor(v)) - 1;
+  };
+  PolygonSoup s;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      double x = -1 + 2.0 * i / n, y = -1 + 2.0 * j / n;
+      if (i > 0 && i < n && j > 0 && j < n) x += jitter * r(i, j, 0) * 2 / n, y += jitter * r(i, j, 1) * 2 / n;
+      s.points.push_back({x, y, h * x * y + noise * r(i, j, 2)});
+    }
+  auto id = [n](int i, int j) { return i * (n + 1) + j; };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      if ((i + j) % 2) s.faces.push_back({a, b, c}), s.faces.push_back({a, c, d});
+      else s.faces.push_back({a, b, d}), s.faces.push_back({b, c, d});
+    }
+  return build_polymesh(s, "jittered roof");
+}
+}  // namespace
+
+// The outer loop on the exact test: on a nearly flat irregular roof the frame of the Section 5.1
+// constraints alone has struts through dual faces (checked here, so the test shows the loop is
+// needed); with the separation rows the re-solved frame passes every check.
+TEST(SpaceFrame, SeparationLoopRemovesStrutHits) {
+  const PolyMesh mesh = jittered_roof(10, 0.1, 0.45, 0.02, 5);
+  SpaceFrameOptions o;
+  o.offset = 0.08;
+  o.separation_rounds = 0;
+  const auto plain = spaceframe(mesh, o, Progress::none());
+  ASSERT_TRUE(plain.success) << plain.status;
+  const auto before = check_layer_intersections(mesh, plain.dual, plain.dual_face_vertex, plain.struts);
+  ASSERT_GT(before.face_pairs + before.strut_hits, 0) << "the design no longer needs the loop";
+  EXPECT_EQ(before.pairs.size(), static_cast<std::size_t>(before.face_pairs + before.strut_hits));
+  o.separation_rounds = 8;
+  const auto r = spaceframe(mesh, o, Progress::none());
+  expect_valid_frame(mesh, r, "separated roof", false);
+  EXPECT_GE(r.separation_rounds, 1);
+  EXPECT_GT(r.separation_rows, 0);
+  EXPECT_EQ(r.separation_pairs_first, static_cast<long>(before.pairs.size()));
+  EXPECT_EQ(r.separation_pairs_last, 0);
 }
 
 // --merge-close: nodes closer than D become one node on all their planes (valence 4+), still

@@ -139,4 +139,58 @@ void EdgeIntersectionConstraints::hessian_values(const double*, const double* la
   }
 }
 
+// ---------------------------------------------------------------- separation
+
+void PlaneSideConstraints::bounds(double* lower, double* upper) const {
+  std::fill(lower, lower + rows(), margin_);
+  std::fill(upper, upper + rows(), kInf);
+}
+
+void PlaneSideConstraints::eval(const double* x, double* g) const {
+  for (int r = 0; r < rows(); ++r) {
+    const Row& w = rows_[r];
+    const double* n = x + l_.normal(w.plane);
+    const double* y = w.point >= 0 ? x + l_.point(w.point) : w.q.data();
+    double v = -x[l_.offset(w.plane)];
+    for (int k = 0; k < 3; ++k) v += n[k] * (y[k] - w.anchor[k]);
+    g[r] = w.sign * v;
+  }
+}
+
+// Per row: 3 normal entries, 1 offset entry, and 3 point entries for a node.
+void PlaneSideConstraints::jacobian_pattern(std::vector<Entry>& out) const {
+  for (int r = 0; r < rows(); ++r) {
+    const Row& w = rows_[r];
+    for (int k = 0; k < 3; ++k) out.push_back({r, l_.normal(w.plane) + k});
+    out.push_back({r, l_.offset(w.plane)});
+    if (w.point >= 0)
+      for (int k = 0; k < 3; ++k) out.push_back({r, l_.point(w.point) + k});
+  }
+}
+
+void PlaneSideConstraints::jacobian_values(const double* x, double* v) const {
+  for (int r = 0; r < rows(); ++r) {
+    const Row& w = rows_[r];
+    const double* n = x + l_.normal(w.plane);
+    const double* y = w.point >= 0 ? x + l_.point(w.point) : w.q.data();
+    for (int k = 0; k < 3; ++k) *v++ = w.sign * (y[k] - w.anchor[k]);
+    *v++ = -w.sign;
+    if (w.point >= 0)
+      for (int k = 0; k < 3; ++k) *v++ = w.sign * n[k];
+  }
+}
+
+// d^2 g / dn_k dy_k = sign (identity), for node rows only.
+void PlaneSideConstraints::hessian_pattern(std::vector<Entry>& out) const {
+  for (const Row& w : rows_)
+    if (w.point >= 0)
+      for (int k = 0; k < 3; ++k) out.push_back(lower_entry(l_.normal(w.plane) + k, l_.point(w.point) + k));
+}
+
+void PlaneSideConstraints::hessian_values(const double*, const double* lambda, double* v) const {
+  for (int r = 0; r < rows(); ++r)
+    if (rows_[r].point >= 0)
+      for (int k = 0; k < 3; ++k) *v++ = lambda[r] * rows_[r].sign;
+}
+
 }  // namespace facet::vtpi

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numeric>
 #include <set>
+#include <tuple>
 
 #include "common.h"
 #include "facet/core/errors.h"
@@ -103,8 +104,29 @@ struct Assembled {
   std::shared_ptr<VertexIntersectionConstraints> vertex;
   std::shared_ptr<FaceIntersectionConstraints> face;
   std::shared_ptr<EdgeIntersectionConstraints> edge;
+  std::shared_ptr<PlaneSideConstraints> separation;     ///< outer-loop rows (may be null)
+  std::shared_ptr<VertexIntersectionConstraints> front;  ///< outer-loop rows (may be null)
   std::vector<int> edge_ids;                ///< input edge index per edge row
   std::vector<std::string> block_names;
+};
+
+/// Separation rows added by the outer loop on the exact intersection test, in terms of
+/// triangles (so that they survive merging): a node or a primal vertex on one side of a dual
+/// plane, and a node inside the prism of its extruded triangle (Section 5.1 suggests these:
+/// "to enforce dual vertices to remain within the prisms of their extruded base triangles").
+struct Separation {
+  struct Side {
+    int plane = 0;      ///< primal vertex k (its dual plane)
+    int node = -1;      ///< triangle j (its dual node), or -1 for the primal vertex `vertex`
+    int vertex = -1;
+    double sign = -1;
+    bool operator<(const Side& o) const {
+      return std::tie(plane, node, vertex, sign) < std::tie(o.plane, o.node, o.vertex, o.sign);
+    }
+  };
+  std::set<Side> side;
+  std::set<int> prism;  ///< triangles whose node stays inside the triangle's prism (3 rows each)
+  std::size_t rows() const { return side.size() + 3 * prism.size(); }
 };
 
 /// `cls[j]`: point index of triangle j's node (0 .. npts-1). `start`: previous solution of a
@@ -112,7 +134,7 @@ struct Assembled {
 Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
                    const SpaceFrameOptions& o, double H, double clearance,
                    const std::vector<double>* start, const std::vector<int>* prev_cls,
-                   const std::vector<char>* edge_mask = nullptr) {
+                   const std::vector<char>* edge_mask = nullptr, const Separation* sep = nullptr) {
   Assembled a;
   const Layout l{npts, g.nv, 0};
   Problem& prob = a.prob;
@@ -180,6 +202,29 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
     }
     a.edge = std::make_shared<EdgeIntersectionConstraints>(l, std::move(rows));
     prob.add_constraint(a.edge);
+  }
+
+  if (sep && sep->rows() > 0) {
+    const double margin = o.separation_margin * H;
+    std::vector<PlaneSideConstraints::Row> side;
+    for (const auto& r : sep->side)
+      side.push_back({r.plane, r.node >= 0 ? cls[r.node] : -1,
+                      r.node >= 0 ? std::array<double, 3>{0, 0, 0} : arr(g.p[r.vertex]),
+                      arr(g.p[r.plane]), r.sign});
+    a.separation = std::make_shared<PlaneSideConstraints>(l, std::move(side), margin);
+    prob.add_constraint(a.separation);
+    // Prism walls: the plane through edge (u, w) of triangle j spanned by the edge and m_j;
+    // m_j x (w - u) points into the triangle (corners counter-clockwise about m_j).
+    std::vector<VertexIntersectionConstraints::Row> prism;
+    for (int j : sep->prism)
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& u = g.p[g.tri[j][k]];
+        const Vec3& w = g.p[g.tri[j][(k + 1) % 3]];
+        prism.push_back({cls[j], arr(g.m[j].cross(w - u).normalized()), arr(u)});
+      }
+    // A small margin only: the walls of a narrow triangle are close together.
+    a.front = std::make_shared<VertexIntersectionConstraints>(l, std::move(prism), 1e-3 * H);
+    prob.add_constraint(a.front);
   }
 
   prob.add_term(make_position_term(l, pref_arr), o.w_pos);
@@ -273,6 +318,10 @@ std::string worst_row(const Assembled& a, const Geometry& g, const std::vector<d
                 fmt_point(norm.from_unit(g.p[inc.plane])) + " through its dual node" + buf;
       } else if (name == "unit_normal") {
         where = "normal of vertex " + std::to_string(r) + buf;
+      } else if (name == "vertex_intersection" && b.get() == a.front.get()) {
+        const auto& w = a.front->row_data()[r];
+        where = "dual node " + std::to_string(w.point) + " outside the prism of its triangle near " +
+                fmt_point(norm.from_unit(vec(w.corner.data()))) + " (separation)" + buf;
       } else if (name == "vertex_intersection") {
         where = "dual node of triangle " + std::to_string(r) + " behind its triangle at " +
                 fmt_point(norm.from_unit(g.c[r])) + buf;
@@ -283,6 +332,11 @@ std::string worst_row(const Assembled& a, const Geometry& g, const std::vector<d
         const auto& e = a.edge->row_data()[r];
         where = "dual edge below primal edge " + std::to_string(a.edge_ids[r]) + " at " +
                 fmt_point(norm.from_unit(0.5 * (vec(e.a.data()) + vec(e.b.data())))) + buf;
+      } else if (name == "separation") {
+        const auto& w = a.separation->row_data()[r];
+        where = (w.point >= 0 ? std::string("a dual node") : std::string("a primal vertex")) +
+                " on the wrong side of the plane of vertex " + std::to_string(w.plane) + " at " +
+                fmt_point(norm.from_unit(g.p[w.plane])) + " (separation)" + buf;
       } else {
         where = name + " row " + std::to_string(r) + buf;
       }
@@ -310,19 +364,21 @@ struct Solved {
   long edge_rows_used = 0;
 };
 
+/// `mask` (one flag per interior edge: row present) persists between calls, so re-solves keep
+/// the rows found active before.
 Solved solve_lazily(const Geometry& g, const std::vector<int>& cls, int npts,
                     const SpaceFrameOptions& o, double H, double clearance,
                     const std::vector<double>* start, const std::vector<int>* prev_cls,
-                    const SolverOptions& so, Progress& progress) {
+                    const SolverOptions& so, Progress& progress, std::vector<char>& mask,
+                    const Separation* sep) {
   Solved out;
-  std::vector<char> mask(g.edges.size(), o.edge_active_set ? 0 : 1);
   std::vector<double> x0;
   std::vector<int> cls0;
   const std::vector<double>* st = start;
   const std::vector<int>* pc = prev_cls;
   const int max_rounds = o.edge_active_set ? 12 : 1;
   for (int round = 0; round < max_rounds; ++round) {
-    Assembled a = assemble(g, cls, npts, o, H, clearance, st, pc, &mask);
+    Assembled a = assemble(g, cls, npts, o, H, clearance, st, pc, &mask, sep);
     SolveResult sr = solve(a.prob, so, progress);
     ++out.rounds;
     const int it = out.sr.iterations + sr.iterations;
@@ -353,8 +409,140 @@ Solved solve_lazily(const Geometry& g, const std::vector<int>& cls, int npts,
     if (round + 2 == max_rounds) std::fill(mask.begin(), mask.end(), 1);  // last round: all
   }
   for (char m : mask) out.edge_rows_used += m;
-  out.full = assemble(g, cls, npts, o, H, clearance, nullptr, nullptr);
+  out.full = assemble(g, cls, npts, o, H, clearance, nullptr, nullptr, nullptr, sep);
   out.sr.max_violation = out.full.prob.max_violation(out.sr.x.data());
+  return out;
+}
+
+/// Ipopt's optimum, or an iterate where it stopped without its optimality certificate (e.g. a
+/// failed restoration phase close to the optimum) that satisfies every constraint: still a
+/// valid frame, the verification decides, and the report keeps Ipopt's status.
+bool usable(const SolveResult& sr, double tol) { return sr.success || sr.max_violation <= tol; }
+
+/// Moves every node onto its optimized planes exactly (least-norm correction x + N^+ (b - N x),
+/// the TPI point for three planes in general position). The solver leaves a residual at its
+/// constraint tolerance (~1e-10); this takes the planarity to rounding level. Returns the
+/// largest move (unit frame).
+double polish(const Geometry& g, const std::vector<int>& cls, const Layout& l, std::vector<double>& x) {
+  std::vector<std::vector<int>> planes_of(l.points);
+  for (int j = 0; j < g.nf; ++j)
+    for (int i : g.tri[j]) planes_of[cls[j]].push_back(i);
+  double moved = 0;
+  for (int k = 0; k < l.points; ++k) {
+    auto& pl = planes_of[k];
+    std::sort(pl.begin(), pl.end());
+    pl.erase(std::unique(pl.begin(), pl.end()), pl.end());
+    Eigen::MatrixXd N(pl.size(), 3);
+    Eigen::VectorXd r(pl.size());
+    const Vec3 xk = vec(x.data() + l.point(k));
+    for (std::size_t q = 0; q < pl.size(); ++q) {
+      const Vec3 n = vec(x.data() + l.normal(pl[q]));
+      N.row(q) = n.transpose();
+      r[q] = n.dot(g.p[pl[q]]) + x[l.offset(pl[q])] - n.dot(xk);
+    }
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(N, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    svd.setThreshold(1e-8);
+    const Vec3 dx = svd.solve(r);
+    moved = std::max(moved, dx.norm());
+    for (int d = 0; d < 3; ++d) x[l.point(k) + d] += dx[d];
+  }
+  return moved;
+}
+
+/// The dual layer in input units: point j = node of triangle j, faces of the interior vertices.
+PolygonSoup dual_layer(const Geometry& g, const std::vector<int>& cls, const Layout& l,
+                       const std::vector<double>& x, const Normalization& norm) {
+  PolygonSoup d;
+  for (int j = 0; j < g.nf; ++j) d.points.push_back(norm.from_unit(vec(x.data() + l.point(cls[j]))));
+  d.faces = g.dual_faces;
+  return d;
+}
+
+/// Separation rows for the pairs the exact test found at x (unit frame): a strut through a dual
+/// face gets its node and its primal end on the side of the face's plane where the primal end
+/// is; a dual face through a primal triangle gets the triangle's corners behind the face's
+/// plane; a strut through a primal triangle gets its node inside the prism of its own triangle
+/// (whose walls separate it from the neighbouring triangles). Returns the number of rows added.
+std::size_t add_separation(const Geometry& g, const Layout& l, const std::vector<double>& x,
+                           const std::vector<int>& cls, const LayerIntersections& li,
+                           const std::vector<std::array<int, 2>>& struts, Separation& sep) {
+  const std::size_t before = sep.rows();
+  auto side_of = [&](int k, const Vec3& y) {
+    return vec(x.data() + l.normal(k)).dot(y - g.p[k]) - x[l.offset(k)];
+  };
+  for (const auto& p : li.pairs) {
+    if (p.kind == LayerIntersections::Pair::StrutDualFace) {
+      const int i = struts[p.a][0], j = struts[p.a][1], k = g.dual_face_vertex[p.b];
+      const double sign = side_of(k, g.p[i]) < 0 ? -1.0 : 1.0;
+      sep.side.insert({k, j, -1, sign});
+      sep.side.insert({k, -1, i, sign});
+    } else if (p.kind == LayerIntersections::Pair::DualFacePrimalTriangle) {
+      const int k = g.dual_face_vertex[p.a];
+      for (int c : g.tri[p.b]) sep.side.insert({k, -1, c, -1.0});
+    } else {
+      sep.prism.insert(struts[p.a][1]);
+    }
+  }
+  (void)cls;
+  return sep.rows() - before;
+}
+
+/// The outer loop on the exact intersection test (issue 4): solve (edge rows lazily), project,
+/// test the layers with CGAL's exact predicates, add separation rows for the intersecting pairs
+/// and re-solve from the last solution, until no pair is left, no row can be added, or
+/// `separation_rounds` re-solves were made. `x` receives the polished solution.
+struct Separated {
+  Solved solved;
+  std::vector<double> x;           ///< polished
+  double polish_move = 0;          ///< unit frame
+  int separation_rounds = 0;       ///< re-solves made for separation
+  long pairs_first = 0;            ///< inter-layer pairs after the first solve
+  long pairs_last = 0;             ///< after the last solve
+  std::vector<std::string> examples;  ///< of the pairs left after the last solve
+  bool ok = false;                 ///< the last solve is usable
+};
+
+Separated solve_separated(const PolyMesh& mesh, const Geometry& g, const std::vector<int>& cls,
+                          int npts, const SpaceFrameOptions& o, double H, double clearance,
+                          const std::vector<double>* start, const std::vector<int>* prev_cls,
+                          const SolverOptions& so, double tol, const Normalization& norm,
+                          const std::vector<std::array<int, 2>>& struts, std::vector<char>& mask,
+                          Separation& sep, Progress& progress) {
+  Separated out;
+  std::vector<double> x0;
+  const std::vector<double>* st = start;
+  const std::vector<int>* pc = prev_cls;
+  for (int round = 0;; ++round) {
+    Solved s = solve_lazily(g, cls, npts, o, H, clearance, st, pc, so, progress, mask, &sep);
+    if (round > 0) {
+      s.sr.iterations += out.solved.sr.iterations;
+      s.sr.seconds_total += out.solved.sr.seconds_total;
+      s.sr.seconds_function += out.solved.sr.seconds_function;
+      s.sr.seconds_optimizer = s.sr.seconds_total - s.sr.seconds_function;
+      s.rounds += out.solved.rounds;
+    }
+    out.solved = std::move(s);
+    out.ok = usable(out.solved.sr, tol);
+    out.x = out.solved.sr.x;
+    if (!out.ok) break;
+    const Layout& l = out.solved.full.prob.layout;
+    out.polish_move = polish(g, cls, l, out.x);
+    if (o.separation_rounds <= 0) break;
+    const LayerIntersections li =
+        check_layer_intersections(mesh, dual_layer(g, cls, l, out.x, norm), g.dual_face_vertex, struts);
+    const long pairs = static_cast<long>(li.pairs.size());
+    if (round == 0) out.pairs_first = pairs;
+    out.pairs_last = pairs;
+    out.examples = li.examples;
+    if (pairs == 0 || round >= o.separation_rounds) break;
+    const std::size_t added = add_separation(g, l, out.x, cls, li, struts, sep);
+    if (added == 0) break;
+    progress("separate", -1, std::to_string(pairs) + " intersecting pairs; re-solving with " +
+                                 std::to_string(added) + " separation rows");
+    ++out.separation_rounds;
+    x0 = out.solved.sr.x;
+    st = &x0, pc = &cls;
+  }
   return out;
 }
 
@@ -388,19 +576,25 @@ SpaceFrameResult spaceframe(const PolyMesh& mesh, const SpaceFrameOptions& o, Pr
   res.seconds_setup = setup_clock.seconds();
   progress("optimize", 0, "dual layer: " + std::to_string(g.nf) + " nodes, " +
                               std::to_string(g.nv) + " planes");
-  Solved first = solve_lazily(g, cls, g.nf, o, H, o.clearance / s, nullptr, nullptr, so, progress);
-  res.solve = first.sr;
-  res.rounds = first.rounds;
-  res.edge_rows_used = first.edge_rows_used;
-  Assembled a = std::move(first.full);
-  std::vector<double> x = res.solve.x;
-  // An iterate where Ipopt stopped without its optimality certificate (e.g. a failed
-  // restoration phase close to the optimum) is still a valid frame if it satisfies every
-  // constraint; the verification below decides, and the report keeps Ipopt's status.
-  auto usable = [&](const SolveResult& sr) {
-    return sr.success || sr.max_violation <= tol;
-  };
-  bool solved = usable(res.solve);
+  std::vector<std::array<int, 2>> struts;
+  for (int j = 0; j < g.nf; ++j)
+    for (int i : g.tri[j]) struts.push_back({i, j});
+  std::sort(struts.begin(), struts.end());
+  std::vector<char> mask(g.edges.size(), o.edge_active_set ? 0 : 1);
+  Separation sep;
+  Separated first = solve_separated(mesh, g, cls, g.nf, o, H, o.clearance / s, nullptr, nullptr, so,
+                                    tol, norm, struts, mask, sep, progress);
+  res.solve = first.solved.sr;
+  res.rounds = first.solved.rounds;
+  res.edge_rows_used = first.solved.edge_rows_used;
+  res.separation_rounds = first.separation_rounds;
+  res.separation_pairs_first = first.pairs_first;
+  res.separation_pairs_last = first.pairs_last;
+  std::vector<std::string> pair_examples = first.examples;
+  Assembled a = std::move(first.solved.full);
+  std::vector<double> x = first.x;
+  double polish_move = first.polish_move;
+  bool solved = first.ok;
   res.accepted_without_optimality = solved && !res.solve.success;
 
   // Close valence-3 nodes (Section 5.2): adjacent nodes (dual edges) closer than a threshold.
@@ -447,60 +641,35 @@ SpaceFrameResult spaceframe(const PolyMesh& mesh, const SpaceFrameOptions& o, Pr
         if (rep[j] != j) ++res.merged_nodes;
       }
       progress("merge", 0, std::to_string(res.merged_nodes) + " nodes merged; re-solving");
-      Solved second = solve_lazily(g, new_cls, npts, o, H, o.clearance / s, &x, &cls, so, progress);
-      res.solve_merged = second.sr;
-      res.rounds += second.rounds;
-      Assembled b = std::move(second.full);
-      solved = usable(res.solve_merged);
+      Separated second = solve_separated(mesh, g, new_cls, npts, o, H, o.clearance / s, &x, &cls, so,
+                                         tol, norm, struts, mask, sep, progress);
+      res.solve_merged = second.solved.sr;
+      res.rounds += second.solved.rounds;
+      res.separation_rounds += second.separation_rounds;
+      res.separation_pairs_last = second.pairs_last;
+      pair_examples = second.examples;
+      solved = second.ok;
       res.accepted_without_optimality = solved && !res.solve_merged.success;
-      x = res.solve_merged.x;
+      x = second.x;
+      polish_move = second.polish_move;
       cls = new_cls;
       res.node_class = rep;
-      a = std::move(b);
+      a = std::move(second.solved.full);
     }
   }
-
-  // Polish: each node is moved onto its optimized planes exactly (least-norm correction
-  // x + N^+ (b - N x), the TPI point for three planes in general position). The solver leaves a
-  // residual at its constraint tolerance (~1e-10); this takes the planarity to rounding level.
+  res.separation_rows = static_cast<long>(sep.rows());
+  res.polish_max_move = polish_move * s;
   const Layout& l = a.prob.layout;
-  {
-    std::vector<std::vector<int>> planes_of(l.points);
-    for (int j = 0; j < g.nf; ++j)
-      for (int i : g.tri[j]) planes_of[cls[j]].push_back(i);
-    double moved = 0;
-    for (int k = 0; k < l.points; ++k) {
-      auto& pl = planes_of[k];
-      std::sort(pl.begin(), pl.end());
-      pl.erase(std::unique(pl.begin(), pl.end()), pl.end());
-      Eigen::MatrixXd N(pl.size(), 3);
-      Eigen::VectorXd r(pl.size());
-      const Vec3 xk = vec(x.data() + l.point(k));
-      for (std::size_t q = 0; q < pl.size(); ++q) {
-        const Vec3 n = vec(x.data() + l.normal(pl[q]));
-        N.row(q) = n.transpose();
-        r[q] = n.dot(g.p[pl[q]]) + x[l.offset(pl[q])] - n.dot(xk);
-      }
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(N, Eigen::ComputeThinU | Eigen::ComputeThinV);
-      svd.setThreshold(1e-8);
-      const Vec3 dx = svd.solve(r);
-      moved = std::max(moved, dx.norm());
-      for (int d = 0; d < 3; ++d) x[l.point(k) + d] += dx[d];
-    }
-    res.polish_max_move = moved * s;
-  }
+
 
   // Results in input units.
-  for (int j = 0; j < g.nf; ++j) res.dual.points.push_back(norm.from_unit(vec(x.data() + l.point(cls[j]))));
-  res.dual.faces = g.dual_faces;
+  res.dual = dual_layer(g, cls, l, x, norm);
   for (int i = 0; i < g.nv; ++i) {
     Vec3 n = vec(x.data() + l.normal(i));
     res.plane_normals.push_back(arr(n));
     res.plane_offsets.push_back(x[l.offset(i)] * s);
   }
-  for (int j = 0; j < g.nf; ++j)
-    for (int i : g.tri[j]) res.struts.push_back({i, j});
-  std::sort(res.struts.begin(), res.struts.end());
+  res.struts = struts;
   res.inequalities = solver_minima(a, g, x, s, norm, tol);
   res.max_constraint_violation = a.prob.max_violation(x.data());
   const SolveResult& last = res.solve_merged.iterations > 0 || res.merged_nodes > 0 ? res.solve_merged : res.solve;
@@ -525,6 +694,14 @@ SpaceFrameResult spaceframe(const PolyMesh& mesh, const SpaceFrameOptions& o, Pr
                    ") at " + m.where;
       return res;
     }
+  if (o.separation_rounds > 0 && res.separation_pairs_last > 0) {
+    res.status = "the layers still intersect after " + std::to_string(res.separation_rounds) +
+                 " separation re-solves (" + std::to_string(res.separation_pairs_last) +
+                 " pairs left";
+    if (!pair_examples.empty()) res.status += "; e.g. " + pair_examples.front();
+    res.status += ")";
+    return res;
+  }
   if (!(worst_planarity <= o.planarity_tolerance)) {
     // Nodes on their planes to rounding but a large relative planarity means a collapsed face:
     // the offset exceeds what the design's curvature allows there (Section 5.2, limitations).

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "facet/vtpi/spaceframe.h"
 
@@ -170,8 +171,10 @@ LayerIntersections check_layer_intersections(const PolyMesh& primal, const Polyg
                              const Tri& s = dtri[a.info()];
                              const Tri& t = ptri[b.info()];
                              if (!CGAL::do_intersect(s, t)) return;
-                             if (face_pairs.insert({dtri_face[a.info()], b.info()}).second)
-                               example(dual_name(dtri_face[a.info()]) + " x primal triangle " +
+                             if (!face_pairs.insert({dtri_face[a.info()], b.info()}).second) return;
+                             out.pairs.push_back({LayerIntersections::Pair::DualFacePrimalTriangle,
+                                                  dtri_face[a.info()], b.info()});
+                             example(dual_name(dtri_face[a.info()]) + " x primal triangle " +
                                        std::to_string(b.info()) + " near " + at(t.vertex(0)));
                            });
   out.face_pairs = static_cast<long>(face_pairs.size());
@@ -187,8 +190,9 @@ LayerIntersections check_layer_intersections(const PolyMesh& primal, const Polyg
                              const auto& tv = ptri_v[b.info()];
                              if (tv[0] == v || tv[1] == v || tv[2] == v) return;
                              if (!CGAL::do_intersect(segs[a.info()], ptri[b.info()])) return;
-                             if (strut_pairs.insert({a.info(), b.info()}).second)
-                               example(strut_name(a.info()) + " x primal triangle " +
+                             if (!strut_pairs.insert({a.info(), b.info()}).second) return;
+                             out.pairs.push_back({LayerIntersections::Pair::StrutPrimalTriangle, a.info(), b.info()});
+                             example(strut_name(a.info()) + " x primal triangle " +
                                        std::to_string(b.info()) + " near " + at(ptri[b.info()].vertex(0)));
                            });
   CGAL::box_intersection_d(sboxes.begin(), sboxes.end(), dboxes.begin(), dboxes.end(),
@@ -197,11 +201,15 @@ LayerIntersections check_layer_intersections(const PolyMesh& primal, const Polyg
                              const int f = dtri_face[b.info()];
                              if (faces_at_point[node].count(f)) return;
                              if (!CGAL::do_intersect(segs[a.info()], dtri[b.info()])) return;
-                             if (strut_pairs.insert({a.info(), -1 - f}).second)
-                               example(strut_name(a.info()) + " x " + dual_name(f) +
+                             if (!strut_pairs.insert({a.info(), -1 - f}).second) return;
+                             out.pairs.push_back({LayerIntersections::Pair::StrutDualFace, a.info(), f});
+                             example(strut_name(a.info()) + " x " + dual_name(f) +
                                        " near " + at(dtri[b.info()].vertex(0)));
                            });
   out.strut_hits = static_cast<long>(strut_pairs.size());
+  std::sort(out.pairs.begin(), out.pairs.end(), [](const auto& p, const auto& q) {
+    return std::tie(p.kind, p.a, p.b) < std::tie(q.kind, q.a, q.b);
+  });
 
   // 3. The dual layer against itself (CGAL's self_intersections on the welded polygon mesh).
   using SM = CGAL::Surface_mesh<P3>;

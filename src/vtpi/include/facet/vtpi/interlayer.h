@@ -92,6 +92,40 @@ class EdgeIntersectionConstraints : public ConstraintBlock {
   std::vector<Row> rows_;
 };
 
+/// Separation from one dual plane (not in the dissertation; the outer loop on the exact
+/// intersection test adds these for the pairs it finds): a point on a chosen side of the plane
+/// (n_k, h_k) anchored at v_k,
+///   sign * (n_k^T (y - v_k) - h_k) >= margin,
+/// where y is a dual node (variable) or a constant point (a primal vertex). Two such rows with
+/// the same sign keep a whole segment (a strut) or triangle on one side of the plane, hence off
+/// the dual face of plane k. Bilinear in (n_k, y) for a node, linear in (n_k, h_k) otherwise.
+class PlaneSideConstraints : public ConstraintBlock {
+ public:
+  struct Row {
+    int plane = 0;                         ///< engine plane index k
+    int point = -1;                        ///< dual node (engine point), or -1: `q` is constant
+    std::array<double, 3> q{0, 0, 0};      ///< the constant point (point == -1)
+    std::array<double, 3> anchor{0, 0, 0}; ///< v_k
+    double sign = -1;                      ///< -1: behind the plane (the primal side), +1: in front
+  };
+  PlaneSideConstraints(Layout layout, std::vector<Row> rows, double margin)
+      : l_(layout), rows_(std::move(rows)), margin_(margin) {}
+  std::string name() const override { return "separation"; }
+  int rows() const override { return static_cast<int>(rows_.size()); }
+  void bounds(double* lower, double* upper) const override;
+  void eval(const double* x, double* g) const override;
+  void jacobian_pattern(std::vector<Entry>& out) const override;
+  void jacobian_values(const double* x, double* values) const override;
+  void hessian_pattern(std::vector<Entry>& out) const override;
+  void hessian_values(const double* x, const double* lambda, double* values) const override;
+  const std::vector<Row>& row_data() const { return rows_; }
+
+ private:
+  Layout l_;
+  std::vector<Row> rows_;
+  double margin_;
+};
+
 /// The edge-intersection value det[b - a, r - a, l - a] for plain coordinates (used by the
 /// block and by the file-based verification).
 double edge_intersection_value(const std::array<double, 3>& a, const std::array<double, 3>& b,

@@ -48,6 +48,15 @@ struct SpaceFrameOptions {
   double close_fraction = 0.1;
   /// > 0: adjacent dual nodes closer than this (input units) are merged and the problem re-solved.
   double merge_distance = 0;
+  /// Outer loop on the exact intersection test: after a solve, the layers are tested with
+  /// CGAL's exact predicates, and each intersecting pair gets separation rows (a strut's two
+  /// ends on one side of the plane of the dual face it crosses; a primal triangle's corners
+  /// behind the plane of a dual face it crosses; a strut's node in front of a primal triangle it
+  /// crosses), then the problem is re-solved from the last solution. At most this many
+  /// re-solves (0: off, the test is left to the caller).
+  int separation_rounds = 8;
+  /// Margin of the separation rows, as a fraction of the offset H.
+  double separation_margin = 0.05;
   /// Largest k-gon planarity accepted for the dual faces.
   double planarity_tolerance = 1e-9;
   SolverOptions solver;
@@ -92,6 +101,10 @@ struct SpaceFrameResult {
   SolveResult solve_merged;            ///< re-solve after merging (iterations 0 if none)
   int rounds = 0;                      ///< Ipopt solves in total (active-set rounds)
   long edge_rows_used = 0;             ///< edge rows in the last solve of the first frame
+  int separation_rounds = 0;           ///< re-solves made to separate intersecting pairs
+  long separation_rows = 0;            ///< separation rows in the last solve
+  long separation_pairs_first = 0;     ///< inter-layer pairs after the first solve
+  long separation_pairs_last = 0;      ///< inter-layer pairs after the last solve (0: separated)
   std::vector<std::pair<std::string, double>> energies;
   double seconds_setup = 0;
   double normalization_scale = 1;
@@ -128,6 +141,13 @@ struct LayerIntersections {
   long dual_self_pairs = 0;  ///< pairs of dual faces intersecting other than where they meet
   long non_simple_dual_faces = 0;  ///< dual faces that are not simple polygons (fan used)
   std::vector<std::string> examples;  ///< a few, in words, with positions
+  /// Every inter-layer pair found: (dual face index, primal triangle), (strut index, primal
+  /// triangle) or (strut index, dual face index), indices as in the arguments.
+  struct Pair {
+    enum Kind { DualFacePrimalTriangle, StrutPrimalTriangle, StrutDualFace } kind;
+    int a = 0, b = 0;
+  };
+  std::vector<Pair> pairs;
 };
 LayerIntersections check_layer_intersections(const PolyMesh& primal, const PolygonSoup& dual,
                                              const std::vector<int>& dual_face_vertex,
