@@ -1,8 +1,11 @@
 // Benchmark of `spaceframe` (Chapter 5) on the architectural meshes of ../shared/data/arch of the
-// dissertation's size (it reports < 30 s for 368-468 faces) and on generated shapes. One solve
-// per mesh (no loops); prints faces, offset, iterations, solve time and the status.
+// dissertation's size (it reports < 30 s for 368-468 faces) and on generated shapes: every
+// architectural triangle mesh of up to ~600 faces. One frame per mesh (no repetitions); prints
+// faces, offset, Ipopt iterations (all solves), separation re-solves, process CPU time, solve
+// wall time and the status.
 // Usage: facet_bench_vtpi_spaceframe [DATA_DIR] [offset in mean edge lengths, default 0.4]
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <filesystem>
 
@@ -19,12 +22,15 @@ void bench(const std::string& name, const PolyMesh& mesh, double rel_offset) {
   vtpi::SpaceFrameOptions o;
   o.offset = rel_offset * mean_edge_length(mesh);
   Stopwatch clock;
+  const std::clock_t cpu0 = std::clock();
   const auto r = vtpi::spaceframe(mesh, o, Progress::none());
+  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const double t = clock.seconds();
   const auto li = vtpi::check_layer_intersections(mesh, r.dual, r.dual_face_vertex, r.struts);
-  std::printf("%-28s %6zu faces  H %-8.4g %5d it  solve %7.2f s  total %7.2f s  %s  "
+  std::printf("%-28s %6zu faces  H %-8.4g %5d it  %d sep  cpu %7.2f s  solve %7.2f s  total %7.2f s  %s  "
               "layer pairs %ld, strut hits %ld, dual self pairs %ld\n",
               name.c_str(), mesh.n_faces(), o.offset, r.solve.iterations + r.solve_merged.iterations,
+              r.separation_rounds, cpu,
               r.solve.seconds_total + r.solve_merged.seconds_total, t,
               !r.success ? ("FAILED: " + r.status.substr(0, 60)).c_str()
               : (li.face_pairs > 0 || li.strut_hits > 0) ? "FAILED: layers intersect"

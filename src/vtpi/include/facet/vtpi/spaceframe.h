@@ -10,7 +10,9 @@
 // E_fair over the dual edges, E_smo over the primal 1-rings. Constraints: C_int, C_norm and the
 // Section 5.1 inequalities (interlayer.h). Close valence-3 nodes (Section 5.2) are reported and,
 // with `merge_distance` > 0, endorsed: such nodes become one variable lying on all their planes
-// (a valence-4+ node) and the problem is re-solved from the first solution.
+// (a valence-4+ node) and the problem is re-solved from the first solution. After each solve
+// the layers are tested with CGAL's exact predicates and the intersecting pairs get separation
+// rows (PlaneSideConstraints, prism rows) before a re-solve (`separation_rounds`).
 //
 // Boundary vertices keep their planes (every node lies on three planes), but their dual faces
 // are open and are not output; the dual layer covers the interior vertices.
