@@ -68,7 +68,10 @@ int run_vsa(VsaCli& c, json& report) {
   t["optimize"] = r.solve.seconds_total;
   report["partition"] = {{"metric", "L2,1 (CGAL Surface_mesh_approximation)"},
                          {"clusters", r.clusters}, {"anchors", r.anchors},
-                         {"non_disk_clusters_bridged", r.non_disk_clusters}, {"bridges", r.bridges}};
+                         {"non_disk_clusters_bridged", r.non_disk_clusters}, {"bridges", r.bridges},
+                         {"clusters_with_handles", r.clusters_with_handles},
+                         {"cluster_genus", r.cluster_genus},
+                         {"cluster_boundary_cycles", r.cluster_boundaries}};
   report["solver"] = {{"status", r.solve.status}, {"iterations", r.solve.iterations},
                       {"variables", r.solve.variables}, {"constraints", r.solve.constraints},
                       {"max_constraint_violation", r.solve.max_violation}};

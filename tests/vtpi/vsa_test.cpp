@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <tuple>
 
 #include "facet/core/errors.h"
 #include "facet/core/generators.h"
@@ -44,6 +45,47 @@ TEST(Vsa, NonDiskClustersAreBridged) {
   int non_disk = 0;
   expect_planar_panels(generate::torus(32, 16), 8, "torus", &non_disk);
   EXPECT_GE(non_disk, 1);
+}
+
+// Regression (issue 4): with few proxies every cluster of a torus or double torus is an annulus
+// or has more boundary cycles, and neighbouring clusters bridged at the same anchor, which gave
+// non-manifold polygons (exit 1). Bridges now end at fresh anchors of their own polygon.
+TEST(Vsa, IssueNonDiskClustersWithSharedCycles) {
+  const PolyMesh torus = generate::torus(32, 16);
+  const PolyMesh dt = generate::double_torus(3, 2);
+  for (const auto& [mesh, k, name] : {std::tuple{&torus, 2, "torus K=2"}, std::tuple{&dt, 2, "double torus K=2"},
+                                      std::tuple{&dt, 3, "double torus K=3"}, std::tuple{&dt, 6, "double torus K=6"}}) {
+    // Coarse partitions: exactly K planar panels (the polygons may be planar already, and the
+    // panels are far from the input, so expect_planar_panels' closeness checks do not apply).
+    VsaOptions o;
+    o.proxies = k;
+    const VsaResult r = vsa_planar(*mesh, o, Progress::none());
+    ASSERT_TRUE(r.success) << name << ": " << r.status;
+    EXPECT_EQ(static_cast<int>(r.mesh.n_faces()), k) << name;
+    for (double v : face_polygon_planarity(r.mesh)) EXPECT_LT(v, 1e-9) << name;
+    EXPECT_GE(r.non_disk_clusters, 2) << name;
+  }
+}
+
+// The cluster topology in the report: genus and boundary cycles per cluster, from V - E + F.
+// The two clusters of a torus split by orientation are annuli (genus 0, two cycles each).
+TEST(Vsa, ClusterTopology) {
+  VsaOptions o;
+  o.proxies = 2;
+  const VsaResult r = vsa_planar(generate::torus(32, 16), o, Progress::none());
+  ASSERT_TRUE(r.success) << r.status;
+  ASSERT_EQ(r.cluster_genus.size(), 2u);
+  ASSERT_EQ(r.cluster_boundaries.size(), 2u);
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_EQ(r.cluster_genus[c], 0);
+    EXPECT_EQ(r.cluster_boundaries[c], 2);
+  }
+  EXPECT_EQ(r.clusters_with_handles, 0);
+  // On a closed surface the clusters' Euler characteristics add up to the surface's when the
+  // cluster boundaries are disjoint circles (as here): 0 for the torus.
+  EXPECT_EQ(2 - 2 * r.cluster_genus[0] - r.cluster_boundaries[0] + 2 - 2 * r.cluster_genus[1] -
+                r.cluster_boundaries[1],
+            0);
 }
 
 TEST(Vsa, BadInput) {

@@ -133,6 +133,35 @@ VsaResult vsa_planar(const PolyMesh& mesh, const VsaOptions& o, Progress& progre
       throw SolverError("vsa: cluster " + std::to_string(p) +
                         " has no boundary (a closed surface in one cluster); use more proxies");
 
+  // Topology of every cluster (its faces as a surface with boundary): boundary cycles b and
+  // Euler characteristic chi = V - E + F give the genus g = (2 - chi - b) / 2 (one component:
+  // CGAL's clusters are grown regions). A cluster with handles still gives one panel (its outer
+  // cycle, the other cycles bridged in), counted here so that the report says so.
+  {
+    std::vector<long> nfaces(nk, 0), nedges(nk, 0), nverts(nk, 0);
+    for (auto f : sm.faces()) ++nfaces[fproxy[f]];
+    for (auto e : sm.edges()) {
+      const H h0 = sm.halfedge(e), h1 = sm.opposite(h0);
+      const long c0 = cluster_of(h0), c1 = cluster_of(h1);
+      if (c0 >= 0) ++nedges[c0];
+      if (c1 >= 0 && c1 != c0) ++nedges[c1];
+    }
+    for (auto v : sm.vertices()) {
+      std::set<long> around;
+      for (H h : CGAL::halfedges_around_target(v, sm))
+        if (cluster_of(h) >= 0) around.insert(cluster_of(h));
+      for (long c : around) ++nverts[c];
+    }
+    for (int p = 0; p < nk; ++p) {
+      const long chi = nverts[p] - nedges[p] + nfaces[p];
+      const long b = static_cast<long>(cycles[p].size());
+      const int genus = static_cast<int>((2 - chi - b) / 2);
+      res.cluster_genus.push_back(genus);
+      res.cluster_boundaries.push_back(static_cast<int>(b));
+      if (genus > 0) ++res.clusters_with_handles;
+    }
+  }
+
   // Anchors (VTPI points): CGAL's, plus cycle vertices promoted where a cycle has fewer than 3.
   std::map<SM::Vertex_index, int> anchor_id;
   std::vector<Vec3> preferred;
@@ -152,6 +181,42 @@ VsaResult vsa_planar(const PolyMesh& mesh, const VsaOptions& o, Progress& progre
         ++have;
       }
     }
+  // Bridge ends: for every inner cycle of a non-disk cluster, the closest pair of (outer cycle,
+  // inner cycle) vertices that are not anchors yet, promoted to anchors. Fresh anchors make the
+  // two copies of a bridge end belong to this polygon alone (a neighbouring polygon passes
+  // through the vertex once), so that no vertex is a bridge end of two polygons, which made
+  // the polygons non-manifold (e.g. the two annuli of a torus in two clusters).
+  auto perimeter_of = [&](const std::vector<SM::Vertex_index>& cyc) {
+    double len = 0;
+    for (std::size_t k = 0; k < cyc.size(); ++k)
+      len += std::sqrt(CGAL::squared_distance(sm.point(cyc[k]), sm.point(cyc[(k + 1) % cyc.size()])));
+    return len;
+  };
+  std::map<std::pair<int, std::size_t>, std::pair<int, int>> bridge_ends;  // (cluster, cycle) -> anchors
+  for (int p = 0; p < nk; ++p) {
+    if (cycles[p].size() < 2) continue;
+    std::size_t outer = 0;
+    for (std::size_t c = 1; c < cycles[p].size(); ++c)
+      if (perimeter_of(cycles[p][c]) > perimeter_of(cycles[p][outer])) outer = c;
+    for (std::size_t c = 0; c < cycles[p].size(); ++c) {
+      if (c == outer) continue;
+      SM::Vertex_index bu, bw;
+      double best = 1e300;
+      for (auto u : cycles[p][outer])
+        for (auto w : cycles[p][c]) {
+          if (anchor_id.count(u) || anchor_id.count(w)) continue;
+          const double d = CGAL::squared_distance(sm.point(u), sm.point(w));
+          if (d < best) best = d, bu = u, bw = w;
+        }
+      if (!(best < 1e300)) continue;  // no free vertex: the closest anchors are used below
+      for (auto v : {bu, bw}) {
+        anchor_id[v] = static_cast<int>(preferred.size());
+        const auto& q = sm.point(v);
+        preferred.push_back({q.x(), q.y(), q.z()});
+      }
+      bridge_ends[{p, c}] = {anchor_id[bu], anchor_id[bw]};
+    }
+  }
   res.anchors = static_cast<int>(preferred.size());
 
   // 3. One polygon per cluster: anchors along the outer cycle, inner cycles bridged in.
@@ -181,12 +246,16 @@ VsaResult vsa_planar(const PolyMesh& mesh, const VsaOptions& o, Progress& progre
     if (loops.size() > 1) ++res.non_disk_clusters;
     for (std::size_t li = 0; li < loops.size(); ++li) {
       if (li == outer) continue;
-      // Bridge between the closest (polygon vertex, inner anchor) pair.
+      // Bridge between the fresh anchors chosen above, or else the closest (polygon vertex,
+      // inner anchor) pair.
       std::size_t bi = 0, bj = 0;
       double best = 1e300;
+      const auto fresh = bridge_ends.find({p, li});
       for (std::size_t i = 0; i < poly.size(); ++i)
         for (std::size_t j = 0; j < loops[li].size(); ++j) {
-          const double d = (preferred[out_point[poly[i]]] - preferred[loops[li][j]]).squaredNorm();
+          double d = (preferred[out_point[poly[i]]] - preferred[loops[li][j]]).squaredNorm();
+          if (fresh != bridge_ends.end())
+            d = out_point[poly[i]] == fresh->second.first && loops[li][j] == fresh->second.second ? 0 : 1e299;
           if (d < best) best = d, bi = i, bj = j;
         }
       std::vector<int> spliced(poly.begin(), poly.begin() + bi + 1);

@@ -8,7 +8,9 @@
 // One polygon per cluster: a cluster that is not a disk (an annulus, or more holes) has its inner
 // boundary cycles joined to the outer one by a bridge (a slit along a pair of closest anchors),
 // whose two sides carry duplicated output vertices bound to the same VTPI point; the panel is then
-// one planar polygon whose boundary runs around the hole.
+// one planar polygon whose boundary runs around the hole. A cluster with handles (its own genus)
+// gives the same: one planar polygon through its boundary cycles (the handle is not
+// representable by one planar panel, so the panel closes it; the report counts such clusters).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -46,6 +48,10 @@ struct VsaResult {
   int anchors = 0;
   int non_disk_clusters = 0;           ///< clusters bridged into one polygon
   int bridges = 0;
+  /// Per cluster: genus and number of boundary cycles of its faces as a surface (a disk: 0, 1;
+  /// an annulus: 0, 2). A cluster with handles (genus > 0) is kept as one panel too.
+  std::vector<int> cluster_genus, cluster_boundaries;
+  int clusters_with_handles = 0;
   std::vector<std::array<double, 3>> proxy_normals;
   std::vector<double> planarity_before, planarity_after;  ///< per panel (k-gon measure)
   SolveResult solve;
