@@ -240,6 +240,21 @@ TEST(SpaceFrame, SeparationLoopRemovesStrutHits) {
   EXPECT_EQ(r.separation_pairs_last, 0);
 }
 
+// Where no separation row can be added (a strut that leaves its primal vertex behind the plane
+// of a nearby primal triangle of this noisy roof crosses it inside its own prism), the loop
+// stops and the frame fails, naming the strut and the triangle.
+TEST(SpaceFrame, SeparationLoopFailsCleanlyAndSaysWhere) {
+  const PolyMesh mesh = jittered_roof(10, 0.1, 0.45, 0.02, 3);
+  SpaceFrameOptions o;
+  o.offset = 0.08;
+  const auto r = spaceframe(mesh, o, Progress::none());
+  EXPECT_FALSE(r.success);
+  EXPECT_GT(r.separation_pairs_last, 0);
+  EXPECT_NE(r.status.find("still intersect after"), std::string::npos) << r.status;
+  EXPECT_NE(r.status.find("strut"), std::string::npos) << r.status;
+  EXPECT_NE(r.status.find(" near ("), std::string::npos) << r.status;
+}
+
 // --merge-close: nodes closer than D become one node on all their planes (valence 4+), still
 // planar, still separated.
 TEST(SpaceFrame, MergeCloseNodes) {
