@@ -29,6 +29,24 @@ TEST(AngleMap, CyclicOrderingPermutesTheTriplet) {
   }
 }
 
+TEST(AngleMap, JacobianMatchesCentralDifferences) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    const BaseTriangle t = BaseTriangle::from_corners(Vec3(0, 0, 0), Vec3(1 + 0.3 * u(rng), 0.2 * u(rng), 0),
+                                                      Vec3(0.4 + 0.3 * u(rng), 0.9 + 0.3 * u(rng), 0));
+    const Vec3 a = (t.v[0] + t.v[1] + t.v[2]) / 3 + Vec3(0.2 * u(rng), 0.2 * u(rng), 0.15 + 0.4 * (u(rng) + 1));
+    const Eigen::Matrix3d jac = apex_angles_jacobian(t, a);
+    const double h = 1e-6;
+    for (int d = 0; d < 3; ++d) {
+      Vec3 e = Vec3::Zero();
+      e[d] = h;
+      const auto p = apex_angles(t, a + e), m = apex_angles(t, a - e);
+      for (int r = 0; r < 3; ++r) EXPECT_NEAR(jac(r, d), (p[r] - m[r]) / (2 * h), 1e-6 * (1 + std::abs(jac(r, d))));
+    }
+  }
+}
+
 TEST(Quartic, KnownRoots) {
   // (x - 1)(x - 2)(x + 3)(x - 0.5) = x^4 - 0.5x^3 - 7x^2 + 9.5x - 3
   auto roots = real_roots_quartic({-3, 9.5, -7, -0.5, 1});

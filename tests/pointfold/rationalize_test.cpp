@@ -145,6 +145,52 @@ TEST(Parachute, SeparatingAxisTestHasNoFalseNegatives) {
   EXPECT_GT(separated, 100);
 }
 
+TEST(Parachute, OctantMaskAgreesWithTheSingleBoxTest) {
+  // overlaps_octants() shares each axis' projection among a cell's eight children; it must give
+  // exactly the per-box answers of overlaps() (random hulls, margins and cells).
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int some = 0, none = 0, all = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    AnglePrism p;
+    for (auto& c : p.corners) c = Vec3(u(rng), u(rng), u(rng)) * (0.2 + 0.8 * (u(rng) + 1) / 2);
+    p.margin = trial % 3 == 0 ? 0.0 : 0.02 * (u(rng) + 1);
+    p.lo = p.hi = p.corners[0];
+    for (const auto& c : p.corners) { p.lo = p.lo.cwiseMin(c); p.hi = p.hi.cwiseMax(c); }
+    p.lo -= Vec3::Constant(p.margin);
+    p.hi += Vec3::Constant(p.margin);
+    int t = 0;
+    for (int a = 0; a < 6; ++a)
+      for (int b = a + 1; b < 6; ++b)
+        for (int c = b + 1; c < 6; ++c, ++t) {
+          p.normals[t] = (p.corners[b] - p.corners[a]).cross(p.corners[c] - p.corners[a]);
+          p.pmin[t] = 1e300;
+          p.pmax[t] = -1e300;
+          for (const auto& q : p.corners) {
+            p.pmin[t] = std::min(p.pmin[t], p.normals[t].dot(q));
+            p.pmax[t] = std::max(p.pmax[t], p.normals[t].dot(q));
+          }
+        }
+    const Vec3 corner(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
+    const double size = 0.05 + 0.5 * (u(rng) + 1) / 2;
+    std::array<Vec3, 8> lo, hi;
+    for (int c = 0; c < 8; ++c) {
+      lo[c] = corner + size * Vec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+      hi[c] = lo[c] + Vec3::Constant(size);
+    }
+    std::uint8_t expected = 0;
+    for (int c = 0; c < 8; ++c)
+      if (overlaps(p, lo[c], hi[c])) expected |= static_cast<std::uint8_t>(1u << c);
+    ASSERT_EQ(int(overlaps_octants(p, lo, hi)), int(expected)) << "trial " << trial;
+    none += expected == 0;
+    all += expected == 0xff;
+    some += expected != 0 && expected != 0xff;
+  }
+  EXPECT_GT(none, 100);
+  EXPECT_GT(some, 100);
+  EXPECT_GT(all, 10);
+}
+
 TEST(Rationalize, SmallRoofIsCoveredByValidPyramidsOfFewDies) {
   const PolyMesh roof = generate::shell_roof(3);
   RationalizeOptions o = small_options(roof, 5, 10, 4);

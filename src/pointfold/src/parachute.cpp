@@ -90,21 +90,11 @@ AnglePrism angle_prism(const PrismVolume& prism, const BaseTriangle& base, int l
   }
   Vec3 centre = Vec3::Zero();
   for (const auto& c : corners) centre += c / 6.0;
-  // Jacobian of the angle map at the centre by central differences.
-  double size = 0;
-  for (const auto& c : corners) size = std::max(size, (c - centre).norm());
-  const double h = std::max(1e-7 * size, 1e-12);
   const AngleTriplet a0 = apex_angles(base, centre);
   const Vec3 alpha_centre(a0[0], a0[1], a0[2]);
-  Eigen::Matrix3d jac;
-  for (int d = 0; d < 3; ++d) {
-    Vec3 e = Vec3::Zero();
-    e[d] = h;
-    const AngleTriplet ap = apex_angles(base, centre + e), am = apex_angles(base, centre - e);
-    for (int r = 0; r < 3; ++r) jac(r, d) = (ap[r] - am[r]) / (2 * h);
-  }
-  AnglePrism out;
-  for (int k = 0; k < 6; ++k) out.corners[k] = alpha_centre + jac * (corners[k] - centre);
+  const Eigen::Matrix3d jac = apex_angles_jacobian(base, centre);
+  std::array<Vec3, 6> image;
+  for (int k = 0; k < 6; ++k) image[k] = alpha_centre + jac * (corners[k] - centre);
   // Remainder bound from samples: 3 heights x 10 barycentric points (corners, edge thirds, centre).
   double remainder = 0;
   for (int ti = 0; ti <= 2; ++ti) {
@@ -119,7 +109,13 @@ AnglePrism angle_prism(const PrismVolume& prism, const BaseTriangle& base, int l
         remainder = std::max(remainder, (Vec3(a[0], a[1], a[2]) - linear).cwiseAbs().maxCoeff());
       }
   }
-  out.margin = 2 * remainder + 1e-12;
+  return enclosure_from_corners(image, 2 * remainder + 1e-12);
+}
+
+AnglePrism enclosure_from_corners(const std::array<Vec3, 6>& corners, double margin) {
+  AnglePrism out;
+  out.corners = corners;
+  out.margin = margin;
   out.lo = out.corners[0];
   out.hi = out.corners[0];
   for (const auto& c : out.corners) {
@@ -182,6 +178,48 @@ bool overlaps(const AnglePrism& p, const Vec3& lo_in, const Vec3& hi_in) {
       }
     }
   return true;
+}
+
+std::uint8_t overlaps_octants(const AnglePrism& p, const std::array<Vec3, 8>& lo_in, const std::array<Vec3, 8>& hi_in) {
+  std::uint8_t mask = 0;
+  for (int c = 0; c < 8; ++c) {
+    bool in = true;
+    for (int d = 0; d < 3 && in; ++d) in = !(p.hi[d] < lo_in[c][d] || p.lo[d] > hi_in[c][d]);
+    if (in) mask |= static_cast<std::uint8_t>(1u << c);
+  }
+  if (!mask) return 0;
+  // The same axes as overlaps(), projections of the hull shared by the eight boxes.
+  std::array<Vec3, 8> centre;
+  for (int c = 0; c < 8; ++c) centre[c] = 0.5 * (lo_in[c] + hi_in[c]);
+  const Vec3 half = 0.5 * (hi_in[0] - lo_in[0]) + Vec3::Constant(p.margin);
+  auto test_axis = [&](const Vec3& n, double pmin, double pmax) {
+    const double r = half.dot(n.cwiseAbs());
+    for (int c = 0; c < 8; ++c) {
+      if (!(mask & (1u << c))) continue;
+      const double cc = n.dot(centre[c]);
+      const double slack = 1e-12 * (std::abs(cc) + r + std::abs(pmin) + std::abs(pmax));
+      if (pmin > cc + r + slack || pmax < cc - r - slack) mask &= static_cast<std::uint8_t>(~(1u << c));
+    }
+  };
+  for (int t = 0; t < 20 && mask; ++t) test_axis(p.normals[t], p.pmin[t], p.pmax[t]);
+  for (int a = 0; a < 6 && mask; ++a)
+    for (int b = a + 1; b < 6 && mask; ++b) {
+      const Vec3 e = p.corners[b] - p.corners[a];
+      for (int d = 0; d < 3 && mask; ++d) {
+        Vec3 axis;
+        if (d == 0) axis = Vec3(0, e.z(), -e.y());
+        else if (d == 1) axis = Vec3(-e.z(), 0, e.x());
+        else axis = Vec3(e.y(), -e.x(), 0);
+        double pmin = std::numeric_limits<double>::infinity(), pmax = -pmin;
+        for (const auto& q : p.corners) {
+          const double s = axis.dot(q);
+          pmin = std::min(pmin, s);
+          pmax = std::max(pmax, s);
+        }
+        test_axis(axis, pmin, pmax);
+      }
+    }
+  return mask;
 }
 
 }  // namespace facet::pointfold

@@ -31,6 +31,19 @@ AngleTriplet apex_angles(const BaseTriangle& t, const Vec3& a) {
   return alpha;
 }
 
+Eigen::Matrix3d apex_angles_jacobian(const BaseTriangle& t, const Vec3& a) {
+  Eigen::Matrix3d jac;
+  for (int r = 0; r < 3; ++r) {
+    const Vec3 u0 = t.v[r] - a, u1 = t.v[(r + 1) % 3] - a;
+    const double l0 = u0.norm(), l1 = u1.norm();
+    const Vec3 e0 = u0 / l0, e1 = u1 / l1;
+    const double c = e0.dot(e1), s = std::max(e0.cross(e1).norm(), 1e-300);
+    const Vec3 d0 = -(e1 - c * e0) / (l0 * s), d1 = -(e0 - c * e1) / (l1 * s);
+    jac.row(r) = -(d0 + d1).transpose();
+  }
+  return jac;
+}
+
 std::vector<double> real_roots_quartic(const std::array<double, 5>& c) {
   double scale = 0;
   for (double x : c) scale = std::max(scale, std::abs(x));

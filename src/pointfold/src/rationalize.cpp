@@ -3,7 +3,10 @@
 // covered triangle through P3P apex reconstruction and valid(T, a).
 #include "facet/pointfold/rationalize.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <atomic>
 #include <cmath>
 #include <memory>
@@ -16,6 +19,16 @@
 
 namespace facet::pointfold {
 namespace {
+
+/// Resident set size of this process in bytes (Linux /proc/self/statm; 0 where unavailable).
+std::uint64_t resident_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long long size = 0, resident = 0;
+  const int n = std::fscanf(f, "%llu %llu", &size, &resident);
+  std::fclose(f);
+  return n == 2 ? resident * static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE)) : 0;
+}
 
 /// One AVV: a face under one of the three cyclic orderings of its corners (Section 7.1).
 struct Parachute {
@@ -148,9 +161,73 @@ class Rationalizer {
     return angle_prism(prisms_[para.face], para.ordered_base, p.level, p.index);
   }
 
-  /// Key of a finest-level prism in the geometry cache (phase II tests the same prisms against
-  /// many cells).
-  static std::uint64_t cache_key(const PrismRef& p) { return (std::uint64_t(p.parachute) << 32) | p.index; }
+  /// Key of a sub-prism in the geometry cache: the same sub-prism is tested against the
+  /// children of every cell it overlaps, at every visit of a greedy round.
+  static std::uint64_t cache_key(const PrismRef& p) {
+    return (std::uint64_t(p.parachute) << 26) | (std::uint64_t(p.level) << 21) | p.index;
+  }
+
+  /// What the cache keeps of a sub-prism: the hull corners and margin (the separating axes are
+  /// rebuilt from them when the bounding box does not already decide), and CC/ISF activity.
+  struct CachedPrism {
+    std::array<Vec3, 6> corners;
+    double margin = 0;
+    Vec3 lo, hi;
+    bool active = true;
+  };
+
+  CachedPrism compute_cached(const PrismRef& p, bool check_activity) const {
+    CachedPrism c;
+    c.active = !check_activity || active(p);
+    if (!c.active) return c;
+    const AnglePrism g = geometry(p);
+    c.corners = g.corners;
+    c.margin = g.margin;
+    c.lo = g.lo;
+    c.hi = g.hi;
+    return c;
+  }
+
+  /// Phase I: computes (in parallel) and stores the geometry of every distinct sub-prism the
+  /// refinement of `frontier` will test, while the memory budget allows, so that the cells'
+  /// refinements (in parallel) only read the cache.
+  template <class Frontier>
+  void prefill(const Frontier& frontier) {
+    if (!cache_open()) return;
+    std::vector<std::uint64_t> parents;
+    for (const auto* n : frontier)
+      for (const auto& p : n->cell.prisms) parents.push_back(cache_key(p));
+    std::sort(parents.begin(), parents.end());
+    parents.erase(std::unique(parents.begin(), parents.end()), parents.end());
+    std::vector<std::uint64_t> keys;
+    keys.reserve(parents.size() * 4);
+    for (const std::uint64_t k : parents) {
+      const PrismRef p = from_key(k);
+      if (p.level < options_.prism_level) {
+        for (const auto idx : subtriangle_children(p.level, p.index)) {
+          const std::uint64_t c = cache_key({p.parachute, idx, static_cast<std::uint8_t>(p.level + 1)});
+          if (!cache_.count(c)) keys.push_back(c);
+        }
+      } else if (!cache_.count(k)) {
+        keys.push_back(k);
+      }
+    }
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    // Only what fits: the cache may take its share of the budget.
+    const std::uint64_t room = memory_in_use() < cache_limit() ? (cache_limit() - memory_in_use()) / kCacheEntryBytes : 0;
+    if (keys.size() > room) keys.resize(room);
+    std::vector<CachedPrism> computed(keys.size());
+#pragma omp parallel for schedule(dynamic, 64)
+    for (long k = 0; k < static_cast<long>(keys.size()); ++k) computed[k] = compute_cached(from_key(keys[k]), true);
+    cache_.reserve(cache_.size() + keys.size());
+    for (std::size_t k = 0; k < keys.size(); ++k) cache_.emplace(keys[k], computed[k]);
+  }
+
+  static PrismRef from_key(std::uint64_t k) {
+    return {static_cast<std::uint32_t>(k >> 26), static_cast<std::uint32_t>(k & ((1u << 21) - 1)),
+            static_cast<std::uint8_t>((k >> 21) & 31)};
+  }
 
   void cell_box(const Cell& c, Vec3& lo, Vec3& hi) const {
     const double size = root_size_ / double(1u << c.level);
@@ -174,7 +251,9 @@ class Rationalizer {
 
   /// The 8 children of `cell` with their associated (refined) prisms; children with fewer
   /// than two distinct triangles are dropped (a single triangle is always coverable alone).
-  std::vector<Cell> refine(const Cell& cell, bool use_cache = false) const {
+  /// `store`: add computed geometry to the cache (only where no other thread refines at the same
+  /// time); `parallel`: split the work among threads.
+  std::vector<Cell> refine(const Cell& cell, bool store, bool parallel) const {
     std::array<Cell, 8> children;
     std::array<Vec3, 8> lo, hi;
     for (int c = 0; c < 8; ++c) {
@@ -202,35 +281,36 @@ class Rationalizer {
       }
     }
     const long m = static_cast<long>(subs.size());
-    const bool cached = use_cache;
-    auto is_fixed = [&](const PrismRef& p) { return cached && p.level == options_.prism_level; };
-    if (cached) {
-      // Fill the cache first (computed in parallel, inserted in order), then only read it.
-      std::vector<long> missing;
-      for (long i = 0; i < m; ++i)
-        if (is_fixed(subs[i]) && !fixed_cache_.count(cache_key(subs[i]))) missing.push_back(i);
-      std::vector<AnglePrism> computed(missing.size());
-#pragma omp parallel for schedule(dynamic, 8) if (missing.size() > 32)
-      for (long k = 0; k < static_cast<long>(missing.size()); ++k) computed[k] = geometry(subs[missing[k]]);
-      for (std::size_t k = 0; k < missing.size(); ++k) fixed_cache_.emplace(cache_key(subs[missing[k]]), computed[k]);
-    }
-    // Prism-cell tests in parallel; results assembled in prism order (deterministic).
-    std::vector<std::uint8_t> mask(subs.size(), 0);
-#pragma omp parallel for schedule(dynamic, 16) if (m > 64)
+    // Geometry from the cache where present; the rest computed here (in parallel) and, when
+    // `store` is set and the budget allows, stored (inserted in prism order).
+    std::vector<const CachedPrism*> known(m, nullptr);
+    std::vector<long> missing;
     for (long i = 0; i < m; ++i) {
-      if (fresh[i] && !active(subs[i])) continue;
-      AnglePrism local;
-      const AnglePrism* g;
-      if (is_fixed(subs[i])) {
-        g = &fixed_cache_.find(cache_key(subs[i]))->second;
-      } else {
-        local = geometry(subs[i]);
-        g = &local;
+      const auto it = cache_.find(cache_key(subs[i]));
+      if (it != cache_.end()) known[i] = &it->second;
+      else missing.push_back(i);
+    }
+    std::vector<CachedPrism> computed(missing.size());
+#pragma omp parallel for schedule(dynamic, 8) if (parallel && missing.size() > 256)
+    for (long k = 0; k < static_cast<long>(missing.size()); ++k)
+      computed[k] = compute_cached(subs[missing[k]], fresh[missing[k]]);
+    for (std::size_t k = 0; k < missing.size(); ++k) known[missing[k]] = &computed[k];
+    if (store && cache_open()) {
+      for (std::size_t k = 0; k < missing.size(); ++k) cache_.emplace(cache_key(subs[missing[k]]), computed[k]);
+    }
+    // Prism-cell tests; results assembled in prism order (deterministic).
+    std::vector<std::uint8_t> mask(subs.size(), 0);
+#pragma omp parallel for schedule(dynamic, 64) if (parallel && m > 1024)
+    for (long i = 0; i < m; ++i) {
+      const CachedPrism& g = *known[i];
+      if (!g.active) continue;
+      bool any = false;
+      for (int c = 0; c < 8 && !any; ++c) {
+        bool in = true;
+        for (int d = 0; d < 3 && in; ++d) in = !(g.hi[d] < lo[c][d] || g.lo[d] > hi[c][d]);
+        any = in;
       }
-      std::uint8_t bits = 0;
-      for (int c = 0; c < 8; ++c)
-        if (overlaps(*g, lo[c], hi[c])) bits |= static_cast<std::uint8_t>(1u << c);
-      mask[i] = bits;
+      if (any) mask[i] = overlaps_octants(enclosure_from_corners(g.corners, g.margin), lo, hi);
     }
     for (long i = 0; i < m; ++i)
       for (int c = 0; c < 8; ++c)
@@ -258,8 +338,8 @@ class Rationalizer {
 
   std::uint64_t associations_of(const Node& node) const { return node.cell.prisms.size(); }
 
-  void expand(Node& node, bool use_cache) {
-    auto cells = refine(node.cell, use_cache);
+  void expand(Node& node) {
+    auto cells = refine(node.cell, true, true);
     node.children.clear();
     for (auto& c : cells) {
       auto child = std::make_unique<Node>();
@@ -306,14 +386,20 @@ class Rationalizer {
     std::vector<Node*> frontier{root_.get()};
     const int last = std::min(options_.phase_one_max_level, options_.max_level);
     int level = 0;
+    // Growth of the associations per level and resident bytes per association, measured on
+    // the levels done so far (first guesses: the worst case 32 = 4 sub-prisms x 8 octants, and
+    // the size of a reference with vector slack).
+    double growth = 32, bytes_per_association = 2.0 * sizeof(PrismRef);
     while (level < last && !frontier.empty()) {
       std::uint64_t associations = 0;
       for (const Node* n : frontier) associations += associations_of(*n);
-      const std::uint64_t growth = level < options_.prism_level ? 32 : 8;
-      if (bytes_in_use() + associations * growth * sizeof(PrismRef) > options_.memory_budget) break;
+      const double projected = associations * growth * bytes_per_association;
+      if (memory_in_use(true) + projected > kPhaseOneFraction * options_.memory_budget) break;
+      prefill(frontier);
+      const std::uint64_t rss_before = memory_in_use(true);
 #pragma omp parallel for schedule(dynamic, 1)
       for (long i = 0; i < static_cast<long>(frontier.size()); ++i) {
-        auto cells = refine(frontier[i]->cell, false);
+        auto cells = refine(frontier[i]->cell, false, false);
         for (auto& c : cells) {
           auto child = std::make_unique<Node>();
           child->cell = std::move(c);
@@ -329,6 +415,12 @@ class Rationalizer {
           next.push_back(c.get());
         }
       frontier = std::move(next);
+      std::uint64_t added = 0;
+      for (const Node* n : frontier) added += associations_of(*n);
+      if (associations && added) growth = std::max(1.0, double(added) / double(associations));
+      const std::uint64_t rss_after = memory_in_use(true);
+      if (added > 100000 && rss_after > rss_before)
+        bytes_per_association = std::max<double>(sizeof(PrismRef), double(rss_after - rss_before) / double(added));
       ++level;
       progress_("phase I", -1, "level " + std::to_string(level) + ": " + std::to_string(frontier.size()) + " cells");
     }
@@ -420,9 +512,8 @@ class Rationalizer {
     deepest = std::max(deepest, node.cell.level);
     evaluate_candidates(node.cell, best);
     if (node.cell.level >= options_.max_level) return;
-    const bool keep = bytes_in_use() < options_.memory_budget;
-    if (fixed_cache_.size() * kCacheEntryBytes > options_.memory_budget / 4) fixed_cache_.clear();
-    if (!node.expanded) expand(node, true);
+    const bool keep = keep_expansions();
+    if (!node.expanded) expand(node);
     std::vector<std::pair<int, Node*>> order;
     for (auto& c : node.children) order.emplace_back(uncovered_triangles(c->cell), c.get());
     std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -518,16 +609,25 @@ class Rationalizer {
   std::vector<char> seed_valid_;
   static constexpr std::size_t kSeedsPerCell = 24;
   std::vector<char> covered_;
-  mutable std::unordered_map<std::uint64_t, AnglePrism> fixed_cache_;
+  mutable std::unordered_map<std::uint64_t, CachedPrism> cache_;
   std::unique_ptr<Node> root_;
   std::uint64_t stored_associations_ = 0, stored_nodes_ = 0;
-  static constexpr std::uint64_t kNodeBytes = sizeof(Node) + 48;  // node + vector/heap overhead
-  static constexpr std::uint64_t kCacheEntryBytes = sizeof(AnglePrism) + 48;
+  static constexpr std::uint64_t kCacheEntryBytes = sizeof(CachedPrism) + 40;  // + hash node and bucket
 
-  /// Memory held by the octree and the geometry cache (what the budget limits).
-  std::uint64_t bytes_in_use() const {
-    return stored_associations_ * sizeof(PrismRef) + stored_nodes_ * kNodeBytes + fixed_cache_.size() * kCacheEntryBytes;
+  // Memory: the budget limits the process's resident set, measured (not estimated) from
+  // /proc/self/statm every few queries. The persistent octree keeps expansions while below
+  // kKeepFraction of the budget, the geometry cache grows while below kCacheFraction; phase I
+  // stops before a level whose projected size would pass kPhaseOneFraction.
+  static constexpr double kPhaseOneFraction = 0.55, kKeepFraction = 0.7, kCacheFraction = 0.8;
+  mutable std::uint64_t rss_ = 0;
+  mutable unsigned rss_queries_ = 0;
+  std::uint64_t memory_in_use(bool fresh = false) const {
+    if (fresh || rss_queries_++ % 32 == 0) rss_ = std::max<std::uint64_t>(resident_bytes(), 1);
+    return rss_;
   }
+  std::uint64_t cache_limit() const { return static_cast<std::uint64_t>(kCacheFraction * options_.memory_budget); }
+  bool cache_open() const { return memory_in_use() < cache_limit(); }
+  bool keep_expansions() const { return memory_in_use() < kKeepFraction * options_.memory_budget; }
 
   void forget(const Node& node) {
     for (const auto& c : node.children) forget(*c);

@@ -46,6 +46,10 @@ struct AnglePrism {
   std::array<double, 20> pmin, pmax;
 };
 
+/// The enclosure with hull `corners` dilated by `margin`: fills the bounding box and the hull's
+/// separating-axis candidates (what angle_prism() does after computing corners and margin).
+AnglePrism enclosure_from_corners(const std::array<Vec3, 6>& corners, double margin);
+
 /// Enclosure of alpha_ordering(sub-prism) for sub-triangle (level, index) of `prism`.
 AnglePrism angle_prism(const PrismVolume& prism, const BaseTriangle& ordered_base, int level,
                        std::uint32_t index);
@@ -54,5 +58,11 @@ AnglePrism angle_prism(const PrismVolume& prism, const BaseTriangle& ordered_bas
 /// theorem for two convex polytopes (box normals, normals of every corner triple, and cross
 /// products of every corner pair with the box axes: a superset of the exact axis set).
 bool overlaps(const AnglePrism& p, const Vec3& lo, const Vec3& hi);
+
+/// The same test against the eight octants of a cell at once: child c (bit 0: x, bit 1: y,
+/// bit 2: z set for the upper half) is the box [lo[c], hi[c]], all of one size. Returns the
+/// bit mask of the children the dilated hull meets. Each axis' projection of the hull is
+/// computed once for all eight boxes, and the box axes (the first test) only need the halves.
+std::uint8_t overlaps_octants(const AnglePrism& p, const std::array<Vec3, 8>& lo, const std::array<Vec3, 8>& hi);
 
 }  // namespace facet::pointfold

@@ -4,6 +4,8 @@
 #include <array>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "facet/core/mesh.h"
 
 namespace facet::pointfold {
@@ -23,6 +25,11 @@ using AngleTriplet = std::array<double, 3>;
 
 /// Eq. 7.3: the apex angles of the pyramid with apex `a` over `t`.
 AngleTriplet apex_angles(const BaseTriangle& t, const Vec3& a);
+
+/// Jacobian d alpha / d a of Eq. 7.3 (rows: alpha_i, columns: apex coordinates). With
+/// u0 = v_i - a, u1 = v_{i+1} - a and unit vectors e0, e1: d alpha_i / d u0 =
+/// -(e1 - cos alpha_i e0) / (|u0| sin alpha_i), symmetrically for u1, and d/da = -(d/du0 + d/du1).
+Eigen::Matrix3d apex_angles_jacobian(const BaseTriangle& t, const Vec3& a);
 
 /// Section 7.4: every apex `a` above `t` (normal side) whose apex angles equal `alpha`, from the
 /// real roots of Grunert's P3P quartic [FB81], each polished by Newton steps on the three
