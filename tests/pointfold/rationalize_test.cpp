@@ -2,6 +2,8 @@
 // independently (validity, die angles, cover) on a small generated roof.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <random>
 #include <set>
 
@@ -226,6 +228,37 @@ TEST(Rationalize, IsDeterministic) {
   const auto a = rationalize(roof, o, Progress::none()), b = rationalize(roof, o, Progress::none());
   ASSERT_EQ(a.dies.size(), b.dies.size());
   for (std::size_t f = 0; f < a.elements.size(); ++f) EXPECT_EQ(a.elements[f].apex, b.elements[f].apex);
+}
+
+TEST(Rationalize, SameResultForAnyThreadCountAndMemoryBudget) {
+  // The parallel parts (phase I levels, geometry, prism-cell tests, candidates) assemble their
+  // results in a fixed order, and the memory budget only decides what is kept or recomputed:
+  // one thread, two threads and a budget too small to keep anything give the same dies.
+  const PolyMesh roof = generate::shell_roof(2);
+  RationalizeOptions o = small_options(roof, 4, 9, 3);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const auto one = rationalize(roof, o, Progress::none());
+  omp_set_num_threads(2);
+  const auto two = rationalize(roof, o, Progress::none());
+  o.cache_capacity = 500;  // the geometry cache starts many new generations
+  const auto small_cache = rationalize(roof, o, Progress::none());
+  o.cache_capacity = 0;
+  o.memory_budget = 1;  // below the process's resident set: no phase-I level, no cache, no kept nodes
+  const auto tight = rationalize(roof, o, Progress::none());
+  omp_set_num_threads(threads);
+  EXPECT_EQ(tight.phase_one_levels, 0);
+  EXPECT_GT(one.phase_one_levels, 0);
+  EXPECT_GT(small_cache.prism_geometries, one.prism_geometries);
+  EXPECT_GT(tight.prism_geometries, small_cache.prism_geometries);
+  for (const auto* r : {&two, &small_cache, &tight}) {
+    ASSERT_EQ(one.dies.size(), r->dies.size());
+    for (std::size_t d = 0; d < one.dies.size(); ++d) {
+      EXPECT_EQ(one.dies[d].angles, r->dies[d].angles) << "die " << d;
+      EXPECT_EQ(one.dies[d].elements, r->dies[d].elements) << "die " << d;
+    }
+    for (std::size_t f = 0; f < one.elements.size(); ++f) EXPECT_EQ(one.elements[f].apex, r->elements[f].apex);
+  }
 }
 
 TEST(Rationalize, NoWorseThanGreedySetCoverOverDenseSamples) {

@@ -37,11 +37,13 @@ struct Parachute {
   BaseTriangle ordered_base;
 };
 
+/// A sub-prism (level, index) of a parachute: 8 bytes per association (index < 4^10 fits 24 bits).
 struct PrismRef {
   std::uint32_t parachute;
-  std::uint32_t index;
-  std::uint8_t level;
+  std::uint32_t index : 24;
+  std::uint32_t level : 8;
 };
+static_assert(sizeof(PrismRef) == 8);
 
 /// An octree cell [i, j, k, level] with its associated sub-prisms.
 struct Cell {
@@ -215,7 +217,7 @@ class Rationalizer {
     std::sort(keys.begin(), keys.end());
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
     // Only what fits: the cache may take its share of the budget.
-    const std::uint64_t room = memory_in_use() < cache_limit() ? (cache_limit() - memory_in_use()) / kCacheEntryBytes : 0;
+    const std::uint64_t room = cache_room(keys.size());
     if (keys.size() > room) keys.resize(room);
     std::vector<CachedPrism> computed(keys.size());
 #pragma omp parallel for schedule(dynamic, 64)
@@ -295,9 +297,6 @@ class Rationalizer {
     for (long k = 0; k < static_cast<long>(missing.size()); ++k)
       computed[k] = compute_cached(subs[missing[k]], fresh[missing[k]]);
     for (std::size_t k = 0; k < missing.size(); ++k) known[missing[k]] = &computed[k];
-    if (store && cache_open()) {
-      for (std::size_t k = 0; k < missing.size(); ++k) cache_.emplace(cache_key(subs[missing[k]]), computed[k]);
-    }
     // Prism-cell tests; results assembled in prism order (deterministic).
     std::vector<std::uint8_t> mask(subs.size(), 0);
 #pragma omp parallel for schedule(dynamic, 64) if (parallel && m > 1024)
@@ -311,6 +310,11 @@ class Rationalizer {
         any = in;
       }
       if (any) mask[i] = overlaps_octants(enclosure_from_corners(g.corners, g.margin), lo, hi);
+    }
+    // Only now (the tests above read cache entries by address) may the cache change.
+    if (store && cache_open() && !missing.empty()) {
+      if (cache_room(missing.size()) < missing.size()) cache_.clear();  // a new generation for the current subtree
+      for (std::size_t k = 0; k < missing.size(); ++k) cache_.emplace(cache_key(subs[missing[k]]), computed[k]);
     }
     for (long i = 0; i < m; ++i)
       for (int c = 0; c < 8; ++c)
@@ -616,17 +620,26 @@ class Rationalizer {
 
   // Memory: the budget limits the process's resident set, measured (not estimated) from
   // /proc/self/statm every few queries. The persistent octree keeps expansions while below
-  // kKeepFraction of the budget, the geometry cache grows while below kCacheFraction; phase I
+  // kKeepFraction of the budget, the geometry cache (at most kCacheShare of the budget) grows
+  // while below kCacheFraction; phase I
   // stops before a level whose projected size would pass kPhaseOneFraction.
-  static constexpr double kPhaseOneFraction = 0.55, kKeepFraction = 0.7, kCacheFraction = 0.8;
+  static constexpr double kPhaseOneFraction = 0.55, kKeepFraction = 0.7, kCacheFraction = 0.85, kCacheShare = 0.35;
   mutable std::uint64_t rss_ = 0;
   mutable unsigned rss_queries_ = 0;
   std::uint64_t memory_in_use(bool fresh = false) const {
     if (fresh || rss_queries_++ % 32 == 0) rss_ = std::max<std::uint64_t>(resident_bytes(), 1);
     return rss_;
   }
-  std::uint64_t cache_limit() const { return static_cast<std::uint64_t>(kCacheFraction * options_.memory_budget); }
-  bool cache_open() const { return memory_in_use() < cache_limit(); }
+  /// The cache holds at most kCacheShare of the budget (counted per entry); when full, phase II
+  /// clears it and starts a new generation (the freed entries are reused by the next ones, so
+  /// the resident set does not grow). It stops growing if the process nears the budget anyway.
+  std::uint64_t cache_room(std::size_t wanted) const {
+    const std::uint64_t cap = options_.cache_capacity
+                                  ? options_.cache_capacity
+                                  : static_cast<std::uint64_t>(kCacheShare * options_.memory_budget) / kCacheEntryBytes;
+    return cache_.size() + wanted <= cap ? wanted : (cap > cache_.size() ? cap - cache_.size() : 0);
+  }
+  bool cache_open() const { return memory_in_use() < kCacheFraction * options_.memory_budget; }
   bool keep_expansions() const { return memory_in_use() < kKeepFraction * options_.memory_budget; }
 
   void forget(const Node& node) {

@@ -28,6 +28,9 @@ struct RationalizeOptions {
   /// dissertation). The cover found is always exactly validated; only its optimality within
   /// the round is given up.
   std::uint64_t search_budget = 2000;
+  /// Most sub-prism enclosures the geometry cache holds before it starts a new generation
+  /// (0: as many as 35% of memory_budget allows). Changes the run time only, never the result.
+  std::uint64_t cache_capacity = 0;
 };
 
 /// One point-folded element: the pyramid over input face `face`.
