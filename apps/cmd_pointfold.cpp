@@ -201,7 +201,10 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
                       {"deepest_octree_level", result.deepest_level},
                       {"peak_associations", result.peak_associations},
                       {"greedy_rounds", result.greedy_rounds},
-                      {"prism_geometries", result.prism_geometries}};
+                      {"prism_geometries", result.prism_geometries},
+                      {"geometry_cache_generations", result.cache_generations},
+                      {"geometry_cache_peak_entries", result.peak_cache_entries},
+                      {"resident_mib_after_phase_one", result.resident_mib_after_phase_one}};
   report["verification"] = {{"max_apex_angle_error_rad", worst_angle},
                             {"valid_elements", verified},
                             {"invalid_elements_of_empty_volumes", invalid},

@@ -93,6 +93,7 @@ class Rationalizer {
     clock.restart();
     phase_one(result);
     result.seconds_phase_one = clock.seconds();
+    result.resident_mib_after_phase_one = double(resident_bytes()) / (1 << 20);
 
     clock.restart();
     phase_two(result);
@@ -101,6 +102,8 @@ class Rationalizer {
     result.deepest_level = std::max(result.deepest_level, result.phase_one_levels);
     result.gain = n ? double(n - result.dies.size()) / double(n) : 0;
     result.prism_geometries = geometry_calls_;
+    result.cache_generations = cache_generations_;
+    result.peak_cache_entries = std::max<std::uint64_t>(peak_cache_entries_, cache_.size());
     return result;
   }
 
@@ -313,7 +316,11 @@ class Rationalizer {
     }
     // Only now (the tests above read cache entries by address) may the cache change.
     if (store && cache_open() && !missing.empty()) {
-      if (cache_room(missing.size()) < missing.size()) cache_.clear();  // a new generation for the current subtree
+      if (cache_room(missing.size()) < missing.size()) {  // a new generation for the current subtree
+        peak_cache_entries_ = std::max<std::uint64_t>(peak_cache_entries_, cache_.size());
+        cache_.clear();
+        ++cache_generations_;
+      }
       for (std::size_t k = 0; k < missing.size(); ++k) cache_.emplace(cache_key(subs[missing[k]]), computed[k]);
     }
     for (long i = 0; i < m; ++i)
@@ -625,6 +632,7 @@ class Rationalizer {
   // stops before a level whose projected size would pass kPhaseOneFraction.
   static constexpr double kPhaseOneFraction = 0.55, kKeepFraction = 0.7, kCacheFraction = 0.85, kCacheShare = 0.35;
   mutable std::uint64_t rss_ = 0;
+  mutable std::uint64_t cache_generations_ = 0, peak_cache_entries_ = 0;
   mutable unsigned rss_queries_ = 0;
   std::uint64_t memory_in_use(bool fresh = false) const {
     if (fresh || rss_queries_++ % 32 == 0) rss_ = std::max<std::uint64_t>(resident_bytes(), 1);

@@ -60,6 +60,9 @@ struct RationalizeResult {
   std::uint64_t peak_associations = 0;
   int greedy_rounds = 0;
   std::uint64_t prism_geometries = 0;  ///< sub-prism enclosures computed
+  std::uint64_t cache_generations = 0; ///< times the full geometry cache was cleared
+  std::uint64_t peak_cache_entries = 0;
+  double resident_mib_after_phase_one = 0;  ///< measured resident set when phase II starts
   double seconds_volumes = 0, seconds_phase_one = 0, seconds_phase_two = 0;
 };
 
