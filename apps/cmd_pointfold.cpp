@@ -242,7 +242,7 @@ void register_pointfold(CLI::App& app) {
   sub->add_option("--centricity", o->centricity, "CC: apex within this distance of the centre's normal line")->check(CLI::NonNegativeNumber);
   sub->add_option("--center", o->center, "CC centre")->check(CLI::IsMember({"incenter", "barycenter"}));
   sub->add_option("--isf", o->isf, "ISF draw-angle range MIN,MAX in degrees (e.g. 20,50)")->delimiter(',')->expected(2);
-  sub->add_option("--memory", o->memory, "Memory budget of phase I (e.g. 2G, 500M)");
+  sub->add_option("--memory", o->memory, "Budget for the resident set (e.g. 2G, 500M): phase I depth, kept octree nodes, geometry cache");
   sub->add_option("--max-level", o->max_level, "Finest octree level (default 15)")->check(CLI::Range(1, 20));
   sub->add_option("--prism-level", o->prism_level, "Finest parachute refinement (default 7)")->check(CLI::Range(0, 10));
   sub->add_option("--phase-one-level", o->phase_one_level, "Last breadth-first level (default 5)")->check(CLI::Range(0, 20));

@@ -443,9 +443,8 @@ class Rationalizer {
 
   /// trianglesValidlyCovered of Figure 7.7: the uncovered triangles of `cell` that have a valid
   /// pyramid with apex angles `trihedron` (P3P, Section 7.4, then valid(T, a)).
-  std::vector<Element> validly_covered(const Cell& cell, const AngleTriplet& trihedron) const {
-    // Distinct (face, ordering) pairs of the uncovered faces, grouped by face: each face is
-    // tried in its orderings until one yields a valid apex.
+  /// Distinct (face, parachute) pairs of the uncovered faces of a cell, grouped by face.
+  std::vector<std::pair<int, int>> covering_pairs(const Cell& cell) const {
     std::vector<std::pair<int, int>> pairs;
     pairs.reserve(cell.prisms.size());
     for (const auto& p : cell.prisms) {
@@ -454,6 +453,11 @@ class Rationalizer {
     }
     std::sort(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    return pairs;
+  }
+
+  std::vector<Element> validly_covered(const std::vector<std::pair<int, int>>& pairs, const AngleTriplet& trihedron) const {
+    // Each face is tried in its orderings (parachutes) until one yields a valid apex.
     std::vector<Element> covered;
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const int face = pairs[k].first;
@@ -499,13 +503,18 @@ class Rationalizer {
       const Vec3& s = seeds_[inside[k]];
       candidates.push_back({s[0], s[1], s[2]});
     }
-    for (const auto& t : candidates) {
-      auto covered = validly_covered(cell, t);
-      if (static_cast<int>(covered.size()) > best.bound) {
-        best.bound = static_cast<int>(covered.size());
+    // Candidates in parallel (on large cells), chosen in candidate order: the same result for
+    // any thread count.
+    const auto pairs = covering_pairs(cell);
+    std::vector<std::vector<Element>> covers(candidates.size());
+#pragma omp parallel for schedule(dynamic, 1) if (candidates.size() > 1 && pairs.size() > 128)
+    for (long k = 0; k < static_cast<long>(candidates.size()); ++k) covers[k] = validly_covered(pairs, candidates[k]);
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      if (static_cast<int>(covers[k].size()) > best.bound) {
+        best.bound = static_cast<int>(covers[k].size());
         best.stale_visits = 0;
-        best.trihedron = t;
-        best.elements = std::move(covered);
+        best.trihedron = candidates[k];
+        best.elements = std::move(covers[k]);
       }
     }
   }

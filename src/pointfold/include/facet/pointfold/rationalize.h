@@ -18,8 +18,10 @@ struct RationalizeOptions {
   std::vector<double> face_heights;
   int prism_level = 7;        ///< finest 1-to-4 refinement of the parachutes (Section 7.2)
   int max_level = 15;         ///< finest octree level: 2^15 cells per axis (Section 7.2)
-  /// Memory budget for the breadth-first phase I (bytes); phase II (depth-first) takes over when
-  /// the next level's associations would exceed it (Section 7.3).
+  /// Budget (bytes) for the process's measured resident set (Section 7.3): phase II (depth
+  /// first) takes over when the next breadth-first level would pass 55% of it; phase II keeps
+  /// octree expansions below 70% and grows the geometry cache (at most 35%) below 85%. The
+  /// result does not depend on it, only the run time.
   std::uint64_t memory_budget = 2ull << 30;
   /// Phase I stops at this level at the latest (then phase II), even within the budget.
   int phase_one_max_level = 5;
