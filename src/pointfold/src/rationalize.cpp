@@ -526,9 +526,13 @@ class Rationalizer {
   void depth_traverse(Node& node, Cover& best, int& deepest) {
     const int count_here = uncovered_triangles(node.cell);
     if (count_here <= best.bound) return;
-    // The effort cap starts counting once a cover of two or more triangles exists.
-    if (options_.search_budget && best.bound >= 2 && best.stale_visits >= options_.search_budget) return;
-    if (best.bound >= 2) ++best.stale_visits;
+    // Before the first shared cover, the cap is kNoCoverFactor times larger: a round among the
+    // last few triangles whose (conservative) parachutes overlap but share no valid trihedron
+    // would otherwise descend to the finest level everywhere in the overlap.
+    if (options_.search_budget &&
+        best.stale_visits >= options_.search_budget * (best.bound >= 2 ? 1 : kNoCoverFactor))
+      return;
+    ++best.stale_visits;
     deepest = std::max(deepest, node.cell.level);
     evaluate_candidates(node.cell, best);
     if (node.cell.level >= options_.max_level) return;
@@ -628,6 +632,7 @@ class Rationalizer {
   std::vector<Vec3> seeds_;          ///< seed trihedron of each parachute
   std::vector<char> seed_valid_;
   static constexpr std::size_t kSeedsPerCell = 24;
+  static constexpr std::uint64_t kNoCoverFactor = 10;
   std::vector<char> covered_;
   mutable std::unordered_map<std::uint64_t, CachedPrism> cache_;
   std::unique_ptr<Node> root_;
