@@ -183,3 +183,11 @@ TEST(AcceptancePointfold, RuledShellWithCollisionPrevention) {
   const FoldRun r = run_and_verify("arch/rgs_Ruled.ply", "", 0, false);
   EXPECT_GE(r.gain, 0.95);
 }
+
+// A mesh in Table 7.1's size range (249-1038 triangles); its CP and CP+ISF runs take minutes and
+// are in the benchmark.
+TEST(AcceptancePointfold, TautWithCollisionPreventionAndCentricity) {
+  if (test::data_dir().empty()) GTEST_SKIP() << "../shared/data is absent";
+  const FoldRun r = run_and_verify("arch/rgs_Taut.ply", "", 0.05, false);
+  EXPECT_GE(r.gain, 0.87);
+}

@@ -632,7 +632,7 @@ class Rationalizer {
   std::vector<Vec3> seeds_;          ///< seed trihedron of each parachute
   std::vector<char> seed_valid_;
   static constexpr std::size_t kSeedsPerCell = 24;
-  static constexpr std::uint64_t kNoCoverFactor = 10;
+  static constexpr std::uint64_t kNoCoverFactor = 100;
   std::vector<char> covered_;
   mutable std::unordered_map<std::uint64_t, CachedPrism> cache_;
   std::unique_ptr<Node> root_;

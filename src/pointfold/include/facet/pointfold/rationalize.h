@@ -26,7 +26,7 @@ struct RationalizeOptions {
   /// Phase I stops at this level at the latest (then phase II), even within the budget.
   int phase_one_max_level = 5;
   /// Effort cap of each greedy round's depth-first search: it stops after this many cells were
-  /// visited without improving the best cover, 10x as many while it has none of two or more
+  /// visited without improving the best cover, 100x as many while it has none of two or more
   /// triangles yet (0: exhaustive branch-and-bound, as in the
   /// dissertation). The cover found is always exactly validated; only its optimality within
   /// the round is given up.
