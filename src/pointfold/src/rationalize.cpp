@@ -286,8 +286,16 @@ class Rationalizer {
       }
     }
     const long m = static_cast<long>(subs.size());
-    // Geometry from the cache where present; the rest computed here (in parallel) and, when
-    // `store` is set and the budget allows, stored (inserted in prism order).
+    // A full cache starts a new generation here, before any entry is read by address.
+    if (store && cache_open() && cache_room(1) == 0) {
+      peak_cache_entries_ = std::max<std::uint64_t>(peak_cache_entries_, cache_.size());
+      cache_.clear();
+      ++cache_generations_;
+    }
+    // Geometry from the cache where present; the rest computed here in chunks (in parallel,
+    // so that a coarse cell of a large mesh needs no transient copy of all its sub-prisms)
+    // and, when `store` is set and the budget allows, stored in prism order (insertions keep
+    // the addresses of other entries valid).
     std::vector<const CachedPrism*> known(m, nullptr);
     std::vector<long> missing;
     for (long i = 0; i < m; ++i) {
@@ -295,17 +303,9 @@ class Rationalizer {
       if (it != cache_.end()) known[i] = &it->second;
       else missing.push_back(i);
     }
-    std::vector<CachedPrism> computed(missing.size());
-#pragma omp parallel for schedule(dynamic, 8) if (parallel && missing.size() > 256)
-    for (long k = 0; k < static_cast<long>(missing.size()); ++k)
-      computed[k] = compute_cached(subs[missing[k]], fresh[missing[k]]);
-    for (std::size_t k = 0; k < missing.size(); ++k) known[missing[k]] = &computed[k];
-    // Prism-cell tests; results assembled in prism order (deterministic).
     std::vector<std::uint8_t> mask(subs.size(), 0);
-#pragma omp parallel for schedule(dynamic, 64) if (parallel && m > 1024)
-    for (long i = 0; i < m; ++i) {
-      const CachedPrism& g = *known[i];
-      if (!g.active) continue;
+    auto test = [&](const CachedPrism& g, long i) {
+      if (!g.active) return;
       bool any = false;
       for (int c = 0; c < 8 && !any; ++c) {
         bool in = true;
@@ -313,16 +313,27 @@ class Rationalizer {
         any = in;
       }
       if (any) mask[i] = overlaps_octants(enclosure_from_corners(g.corners, g.margin), lo, hi);
-    }
-    // Only now (the tests above read cache entries by address) may the cache change.
-    if (store && cache_open() && !missing.empty()) {
-      if (cache_room(missing.size()) < missing.size()) {  // a new generation for the current subtree
-        peak_cache_entries_ = std::max<std::uint64_t>(peak_cache_entries_, cache_.size());
-        cache_.clear();
-        ++cache_generations_;
+    };
+    constexpr std::size_t kChunk = 1 << 15;
+    std::vector<CachedPrism> computed;
+    for (std::size_t first = 0; first < missing.size(); first += kChunk) {
+      const std::size_t count = std::min(kChunk, missing.size() - first);
+      computed.assign(count, CachedPrism{});
+#pragma omp parallel for schedule(dynamic, 8) if (parallel && count > 256)
+      for (long k = 0; k < static_cast<long>(count); ++k) {
+        const long i = missing[first + k];
+        computed[k] = compute_cached(subs[i], fresh[i]);
+        test(computed[k], i);
       }
-      for (std::size_t k = 0; k < missing.size(); ++k) cache_.emplace(cache_key(subs[missing[k]]), computed[k]);
+      if (store && cache_open()) {
+        const std::size_t room = cache_room(count);
+        for (std::size_t k = 0; k < room; ++k) cache_.emplace(cache_key(subs[missing[first + k]]), computed[k]);
+      }
     }
+    // Prism-cell tests of the cached sub-prisms; results assembled in prism order.
+#pragma omp parallel for schedule(dynamic, 64) if (parallel && m > 1024)
+    for (long i = 0; i < m; ++i)
+      if (known[i]) test(*known[i], i);
     for (long i = 0; i < m; ++i)
       for (int c = 0; c < 8; ++c)
         if (mask[i] & (1u << c)) children[c].prisms.push_back(subs[i]);
