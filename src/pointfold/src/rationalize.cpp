@@ -3,7 +3,10 @@
 // covered triangle through P3P apex reconstruction and valid(T, a).
 #include "facet/pointfold/rationalize.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <atomic>
 #include <cmath>
 #include <memory>
@@ -17,6 +20,16 @@
 namespace facet::pointfold {
 namespace {
 
+/// Resident set size of this process in bytes (Linux /proc/self/statm; 0 where unavailable).
+std::uint64_t resident_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long long size = 0, resident = 0;
+  const int n = std::fscanf(f, "%llu %llu", &size, &resident);
+  std::fclose(f);
+  return n == 2 ? resident * static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE)) : 0;
+}
+
 /// One AVV: a face under one of the three cyclic orderings of its corners (Section 7.1).
 struct Parachute {
   int face = 0;
@@ -24,11 +37,13 @@ struct Parachute {
   BaseTriangle ordered_base;
 };
 
+/// A sub-prism (level, index) of a parachute: 8 bytes per association (index < 4^10 fits 24 bits).
 struct PrismRef {
   std::uint32_t parachute;
-  std::uint32_t index;
-  std::uint8_t level;
+  std::uint32_t index : 24;
+  std::uint32_t level : 8;
 };
+static_assert(sizeof(PrismRef) == 8);
 
 /// An octree cell [i, j, k, level] with its associated sub-prisms.
 struct Cell {
@@ -78,6 +93,7 @@ class Rationalizer {
     clock.restart();
     phase_one(result);
     result.seconds_phase_one = clock.seconds();
+    result.resident_mib_after_phase_one = double(resident_bytes()) / (1 << 20);
 
     clock.restart();
     phase_two(result);
@@ -86,6 +102,8 @@ class Rationalizer {
     result.deepest_level = std::max(result.deepest_level, result.phase_one_levels);
     result.gain = n ? double(n - result.dies.size()) / double(n) : 0;
     result.prism_geometries = geometry_calls_;
+    result.cache_generations = cache_generations_;
+    result.peak_cache_entries = std::max<std::uint64_t>(peak_cache_entries_, cache_.size());
     return result;
   }
 
@@ -148,9 +166,73 @@ class Rationalizer {
     return angle_prism(prisms_[para.face], para.ordered_base, p.level, p.index);
   }
 
-  /// Key of a finest-level prism in the geometry cache (phase II tests the same prisms against
-  /// many cells).
-  static std::uint64_t cache_key(const PrismRef& p) { return (std::uint64_t(p.parachute) << 32) | p.index; }
+  /// Key of a sub-prism in the geometry cache: the same sub-prism is tested against the
+  /// children of every cell it overlaps, at every visit of a greedy round.
+  static std::uint64_t cache_key(const PrismRef& p) {
+    return (std::uint64_t(p.parachute) << 26) | (std::uint64_t(p.level) << 21) | p.index;
+  }
+
+  /// What the cache keeps of a sub-prism: the hull corners and margin (the separating axes are
+  /// rebuilt from them when the bounding box does not already decide), and CC/ISF activity.
+  struct CachedPrism {
+    std::array<Vec3, 6> corners;
+    double margin = 0;
+    Vec3 lo, hi;
+    bool active = true;
+  };
+
+  CachedPrism compute_cached(const PrismRef& p, bool check_activity) const {
+    CachedPrism c;
+    c.active = !check_activity || active(p);
+    if (!c.active) return c;
+    const AnglePrism g = geometry(p);
+    c.corners = g.corners;
+    c.margin = g.margin;
+    c.lo = g.lo;
+    c.hi = g.hi;
+    return c;
+  }
+
+  /// Phase I: computes (in parallel) and stores the geometry of every distinct sub-prism the
+  /// refinement of `frontier` will test, while the memory budget allows, so that the cells'
+  /// refinements (in parallel) only read the cache.
+  template <class Frontier>
+  void prefill(const Frontier& frontier) {
+    if (!cache_open()) return;
+    std::vector<std::uint64_t> parents;
+    for (const auto* n : frontier)
+      for (const auto& p : n->cell.prisms) parents.push_back(cache_key(p));
+    std::sort(parents.begin(), parents.end());
+    parents.erase(std::unique(parents.begin(), parents.end()), parents.end());
+    std::vector<std::uint64_t> keys;
+    keys.reserve(parents.size() * 4);
+    for (const std::uint64_t k : parents) {
+      const PrismRef p = from_key(k);
+      if (p.level < options_.prism_level) {
+        for (const auto idx : subtriangle_children(p.level, p.index)) {
+          const std::uint64_t c = cache_key({p.parachute, idx, static_cast<std::uint8_t>(p.level + 1)});
+          if (!cache_.count(c)) keys.push_back(c);
+        }
+      } else if (!cache_.count(k)) {
+        keys.push_back(k);
+      }
+    }
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    // Only what fits: the cache may take its share of the budget.
+    const std::uint64_t room = cache_room(keys.size());
+    if (keys.size() > room) keys.resize(room);
+    std::vector<CachedPrism> computed(keys.size());
+#pragma omp parallel for schedule(dynamic, 64)
+    for (long k = 0; k < static_cast<long>(keys.size()); ++k) computed[k] = compute_cached(from_key(keys[k]), true);
+    cache_.reserve(cache_.size() + keys.size());
+    for (std::size_t k = 0; k < keys.size(); ++k) cache_.emplace(keys[k], computed[k]);
+  }
+
+  static PrismRef from_key(std::uint64_t k) {
+    return {static_cast<std::uint32_t>(k >> 26), static_cast<std::uint32_t>(k & ((1u << 21) - 1)),
+            static_cast<std::uint8_t>((k >> 21) & 31)};
+  }
 
   void cell_box(const Cell& c, Vec3& lo, Vec3& hi) const {
     const double size = root_size_ / double(1u << c.level);
@@ -174,7 +256,9 @@ class Rationalizer {
 
   /// The 8 children of `cell` with their associated (refined) prisms; children with fewer
   /// than two distinct triangles are dropped (a single triangle is always coverable alone).
-  std::vector<Cell> refine(const Cell& cell, bool use_cache = false) const {
+  /// `store`: add computed geometry to the cache (only where no other thread refines at the same
+  /// time); `parallel`: split the work among threads.
+  std::vector<Cell> refine(const Cell& cell, bool store, bool parallel) const {
     std::array<Cell, 8> children;
     std::array<Vec3, 8> lo, hi;
     for (int c = 0; c < 8; ++c) {
@@ -202,36 +286,54 @@ class Rationalizer {
       }
     }
     const long m = static_cast<long>(subs.size());
-    const bool cached = use_cache;
-    auto is_fixed = [&](const PrismRef& p) { return cached && p.level == options_.prism_level; };
-    if (cached) {
-      // Fill the cache first (computed in parallel, inserted in order), then only read it.
-      std::vector<long> missing;
-      for (long i = 0; i < m; ++i)
-        if (is_fixed(subs[i]) && !fixed_cache_.count(cache_key(subs[i]))) missing.push_back(i);
-      std::vector<AnglePrism> computed(missing.size());
-#pragma omp parallel for schedule(dynamic, 8) if (missing.size() > 32)
-      for (long k = 0; k < static_cast<long>(missing.size()); ++k) computed[k] = geometry(subs[missing[k]]);
-      for (std::size_t k = 0; k < missing.size(); ++k) fixed_cache_.emplace(cache_key(subs[missing[k]]), computed[k]);
+    // A full cache starts a new generation here, before any entry is read by address.
+    if (store && cache_open() && cache_room(1) == 0) {
+      peak_cache_entries_ = std::max<std::uint64_t>(peak_cache_entries_, cache_.size());
+      cache_.clear();
+      ++cache_generations_;
     }
-    // Prism-cell tests in parallel; results assembled in prism order (deterministic).
-    std::vector<std::uint8_t> mask(subs.size(), 0);
-#pragma omp parallel for schedule(dynamic, 16) if (m > 64)
+    // Geometry from the cache where present; the rest computed here in chunks (in parallel,
+    // so that a coarse cell of a large mesh needs no transient copy of all its sub-prisms)
+    // and, when `store` is set and the budget allows, stored in prism order (insertions keep
+    // the addresses of other entries valid).
+    std::vector<const CachedPrism*> known(m, nullptr);
+    std::vector<long> missing;
     for (long i = 0; i < m; ++i) {
-      if (fresh[i] && !active(subs[i])) continue;
-      AnglePrism local;
-      const AnglePrism* g;
-      if (is_fixed(subs[i])) {
-        g = &fixed_cache_.find(cache_key(subs[i]))->second;
-      } else {
-        local = geometry(subs[i]);
-        g = &local;
-      }
-      std::uint8_t bits = 0;
-      for (int c = 0; c < 8; ++c)
-        if (overlaps(*g, lo[c], hi[c])) bits |= static_cast<std::uint8_t>(1u << c);
-      mask[i] = bits;
+      const auto it = cache_.find(cache_key(subs[i]));
+      if (it != cache_.end()) known[i] = &it->second;
+      else missing.push_back(i);
     }
+    std::vector<std::uint8_t> mask(subs.size(), 0);
+    auto test = [&](const CachedPrism& g, long i) {
+      if (!g.active) return;
+      bool any = false;
+      for (int c = 0; c < 8 && !any; ++c) {
+        bool in = true;
+        for (int d = 0; d < 3 && in; ++d) in = !(g.hi[d] < lo[c][d] || g.lo[d] > hi[c][d]);
+        any = in;
+      }
+      if (any) mask[i] = overlaps_octants(enclosure_from_corners(g.corners, g.margin), lo, hi);
+    };
+    constexpr std::size_t kChunk = 1 << 15;
+    std::vector<CachedPrism> computed;
+    for (std::size_t first = 0; first < missing.size(); first += kChunk) {
+      const std::size_t count = std::min(kChunk, missing.size() - first);
+      computed.assign(count, CachedPrism{});
+#pragma omp parallel for schedule(dynamic, 8) if (parallel && count > 256)
+      for (long k = 0; k < static_cast<long>(count); ++k) {
+        const long i = missing[first + k];
+        computed[k] = compute_cached(subs[i], fresh[i]);
+        test(computed[k], i);
+      }
+      if (store && cache_open()) {
+        const std::size_t room = cache_room(count);
+        for (std::size_t k = 0; k < room; ++k) cache_.emplace(cache_key(subs[missing[first + k]]), computed[k]);
+      }
+    }
+    // Prism-cell tests of the cached sub-prisms; results assembled in prism order.
+#pragma omp parallel for schedule(dynamic, 64) if (parallel && m > 1024)
+    for (long i = 0; i < m; ++i)
+      if (known[i]) test(*known[i], i);
     for (long i = 0; i < m; ++i)
       for (int c = 0; c < 8; ++c)
         if (mask[i] & (1u << c)) children[c].prisms.push_back(subs[i]);
@@ -258,8 +360,8 @@ class Rationalizer {
 
   std::uint64_t associations_of(const Node& node) const { return node.cell.prisms.size(); }
 
-  void expand(Node& node, bool use_cache) {
-    auto cells = refine(node.cell, use_cache);
+  void expand(Node& node) {
+    auto cells = refine(node.cell, true, true);
     node.children.clear();
     for (auto& c : cells) {
       auto child = std::make_unique<Node>();
@@ -306,14 +408,20 @@ class Rationalizer {
     std::vector<Node*> frontier{root_.get()};
     const int last = std::min(options_.phase_one_max_level, options_.max_level);
     int level = 0;
+    // Growth of the associations per level and resident bytes per association, measured on
+    // the levels done so far (first guesses: the worst case 32 = 4 sub-prisms x 8 octants, and
+    // the size of a reference with vector slack).
+    double growth = 32, bytes_per_association = 2.0 * sizeof(PrismRef);
     while (level < last && !frontier.empty()) {
       std::uint64_t associations = 0;
       for (const Node* n : frontier) associations += associations_of(*n);
-      const std::uint64_t growth = level < options_.prism_level ? 32 : 8;
-      if (bytes_in_use() + associations * growth * sizeof(PrismRef) > options_.memory_budget) break;
+      const double projected = associations * growth * bytes_per_association;
+      if (memory_in_use(true) + projected > kPhaseOneFraction * options_.memory_budget) break;
+      prefill(frontier);
+      const std::uint64_t rss_before = memory_in_use(true);
 #pragma omp parallel for schedule(dynamic, 1)
       for (long i = 0; i < static_cast<long>(frontier.size()); ++i) {
-        auto cells = refine(frontier[i]->cell, false);
+        auto cells = refine(frontier[i]->cell, false, false);
         for (auto& c : cells) {
           auto child = std::make_unique<Node>();
           child->cell = std::move(c);
@@ -329,6 +437,12 @@ class Rationalizer {
           next.push_back(c.get());
         }
       frontier = std::move(next);
+      std::uint64_t added = 0;
+      for (const Node* n : frontier) added += associations_of(*n);
+      if (associations && added) growth = std::max(1.0, double(added) / double(associations));
+      const std::uint64_t rss_after = memory_in_use(true);
+      if (added > 100000 && rss_after > rss_before)
+        bytes_per_association = std::max<double>(sizeof(PrismRef), double(rss_after - rss_before) / double(added));
       ++level;
       progress_("phase I", -1, "level " + std::to_string(level) + ": " + std::to_string(frontier.size()) + " cells");
     }
@@ -340,9 +454,8 @@ class Rationalizer {
 
   /// trianglesValidlyCovered of Figure 7.7: the uncovered triangles of `cell` that have a valid
   /// pyramid with apex angles `trihedron` (P3P, Section 7.4, then valid(T, a)).
-  std::vector<Element> validly_covered(const Cell& cell, const AngleTriplet& trihedron) const {
-    // Distinct (face, ordering) pairs of the uncovered faces, grouped by face: each face is
-    // tried in its orderings until one yields a valid apex.
+  /// Distinct (face, parachute) pairs of the uncovered faces of a cell, grouped by face.
+  std::vector<std::pair<int, int>> covering_pairs(const Cell& cell) const {
     std::vector<std::pair<int, int>> pairs;
     pairs.reserve(cell.prisms.size());
     for (const auto& p : cell.prisms) {
@@ -351,6 +464,11 @@ class Rationalizer {
     }
     std::sort(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    return pairs;
+  }
+
+  std::vector<Element> validly_covered(const std::vector<std::pair<int, int>>& pairs, const AngleTriplet& trihedron) const {
+    // Each face is tried in its orderings (parachutes) until one yields a valid apex.
     std::vector<Element> covered;
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const int face = pairs[k].first;
@@ -396,13 +514,18 @@ class Rationalizer {
       const Vec3& s = seeds_[inside[k]];
       candidates.push_back({s[0], s[1], s[2]});
     }
-    for (const auto& t : candidates) {
-      auto covered = validly_covered(cell, t);
-      if (static_cast<int>(covered.size()) > best.bound) {
-        best.bound = static_cast<int>(covered.size());
+    // Candidates in parallel (on large cells), chosen in candidate order: the same result for
+    // any thread count.
+    const auto pairs = covering_pairs(cell);
+    std::vector<std::vector<Element>> covers(candidates.size());
+#pragma omp parallel for schedule(dynamic, 1) if (candidates.size() > 1 && pairs.size() > 128)
+    for (long k = 0; k < static_cast<long>(candidates.size()); ++k) covers[k] = validly_covered(pairs, candidates[k]);
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      if (static_cast<int>(covers[k].size()) > best.bound) {
+        best.bound = static_cast<int>(covers[k].size());
         best.stale_visits = 0;
-        best.trihedron = t;
-        best.elements = std::move(covered);
+        best.trihedron = candidates[k];
+        best.elements = std::move(covers[k]);
       }
     }
   }
@@ -414,15 +537,18 @@ class Rationalizer {
   void depth_traverse(Node& node, Cover& best, int& deepest) {
     const int count_here = uncovered_triangles(node.cell);
     if (count_here <= best.bound) return;
-    // The effort cap starts counting once a cover of two or more triangles exists.
-    if (options_.search_budget && best.bound >= 2 && best.stale_visits >= options_.search_budget) return;
-    if (best.bound >= 2) ++best.stale_visits;
+    // Before the first shared cover, the cap is kNoCoverFactor times larger: a round among the
+    // last few triangles whose (conservative) parachutes overlap but share no valid trihedron
+    // would otherwise descend to the finest level everywhere in the overlap.
+    if (options_.search_budget &&
+        best.stale_visits >= options_.search_budget * (best.bound >= 2 ? 1 : kNoCoverFactor))
+      return;
+    ++best.stale_visits;
     deepest = std::max(deepest, node.cell.level);
     evaluate_candidates(node.cell, best);
     if (node.cell.level >= options_.max_level) return;
-    const bool keep = bytes_in_use() < options_.memory_budget;
-    if (fixed_cache_.size() * kCacheEntryBytes > options_.memory_budget / 4) fixed_cache_.clear();
-    if (!node.expanded) expand(node, true);
+    const bool keep = keep_expansions();
+    if (!node.expanded) expand(node);
     std::vector<std::pair<int, Node*>> order;
     for (auto& c : node.children) order.emplace_back(uncovered_triangles(c->cell), c.get());
     std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -517,17 +643,37 @@ class Rationalizer {
   std::vector<Vec3> seeds_;          ///< seed trihedron of each parachute
   std::vector<char> seed_valid_;
   static constexpr std::size_t kSeedsPerCell = 24;
+  static constexpr std::uint64_t kNoCoverFactor = 100;
   std::vector<char> covered_;
-  mutable std::unordered_map<std::uint64_t, AnglePrism> fixed_cache_;
+  mutable std::unordered_map<std::uint64_t, CachedPrism> cache_;
   std::unique_ptr<Node> root_;
   std::uint64_t stored_associations_ = 0, stored_nodes_ = 0;
-  static constexpr std::uint64_t kNodeBytes = sizeof(Node) + 48;  // node + vector/heap overhead
-  static constexpr std::uint64_t kCacheEntryBytes = sizeof(AnglePrism) + 48;
+  static constexpr std::uint64_t kCacheEntryBytes = sizeof(CachedPrism) + 40;  // + hash node and bucket
 
-  /// Memory held by the octree and the geometry cache (what the budget limits).
-  std::uint64_t bytes_in_use() const {
-    return stored_associations_ * sizeof(PrismRef) + stored_nodes_ * kNodeBytes + fixed_cache_.size() * kCacheEntryBytes;
+  // Memory: the budget limits the process's resident set, measured (not estimated) from
+  // /proc/self/statm every few queries. The persistent octree keeps expansions while below
+  // kKeepFraction of the budget, the geometry cache (at most kCacheShare of the budget) grows
+  // while below kCacheFraction; phase I
+  // stops before a level whose projected size would pass kPhaseOneFraction.
+  static constexpr double kPhaseOneFraction = 0.55, kKeepFraction = 0.7, kCacheFraction = 0.85, kCacheShare = 0.35;
+  mutable std::uint64_t rss_ = 0;
+  mutable std::uint64_t cache_generations_ = 0, peak_cache_entries_ = 0;
+  mutable unsigned rss_queries_ = 0;
+  std::uint64_t memory_in_use(bool fresh = false) const {
+    if (fresh || rss_queries_++ % 32 == 0) rss_ = std::max<std::uint64_t>(resident_bytes(), 1);
+    return rss_;
   }
+  /// The cache holds at most kCacheShare of the budget (counted per entry); when full, phase II
+  /// clears it and starts a new generation (the freed entries are reused by the next ones, so
+  /// the resident set does not grow). It stops growing if the process nears the budget anyway.
+  std::uint64_t cache_room(std::size_t wanted) const {
+    const std::uint64_t cap = options_.cache_capacity
+                                  ? options_.cache_capacity
+                                  : static_cast<std::uint64_t>(kCacheShare * options_.memory_budget) / kCacheEntryBytes;
+    return cache_.size() + wanted <= cap ? wanted : (cap > cache_.size() ? cap - cache_.size() : 0);
+  }
+  bool cache_open() const { return memory_in_use() < kCacheFraction * options_.memory_budget; }
+  bool keep_expansions() const { return memory_in_use() < kKeepFraction * options_.memory_budget; }
 
   void forget(const Node& node) {
     for (const auto& c : node.children) forget(*c);

@@ -18,16 +18,22 @@ struct RationalizeOptions {
   std::vector<double> face_heights;
   int prism_level = 7;        ///< finest 1-to-4 refinement of the parachutes (Section 7.2)
   int max_level = 15;         ///< finest octree level: 2^15 cells per axis (Section 7.2)
-  /// Memory budget for the breadth-first phase I (bytes); phase II (depth-first) takes over when
-  /// the next level's associations would exceed it (Section 7.3).
+  /// Budget (bytes) for the process's measured resident set (Section 7.3): phase II (depth
+  /// first) takes over when the next breadth-first level would pass 55% of it; phase II keeps
+  /// octree expansions below 70% and grows the geometry cache (at most 35%) below 85%. The
+  /// result does not depend on it, only the run time.
   std::uint64_t memory_budget = 2ull << 30;
   /// Phase I stops at this level at the latest (then phase II), even within the budget.
   int phase_one_max_level = 5;
   /// Effort cap of each greedy round's depth-first search: it stops after this many cells were
-  /// visited without improving the best cover (0: exhaustive branch-and-bound, as in the
+  /// visited without improving the best cover, 100x as many while it has none of two or more
+  /// triangles yet (0: exhaustive branch-and-bound, as in the
   /// dissertation). The cover found is always exactly validated; only its optimality within
   /// the round is given up.
   std::uint64_t search_budget = 2000;
+  /// Most sub-prism enclosures the geometry cache holds before it starts a new generation
+  /// (0: as many as 35% of memory_budget allows). Changes the run time only, never the result.
+  std::uint64_t cache_capacity = 0;
 };
 
 /// One point-folded element: the pyramid over input face `face`.
@@ -57,6 +63,9 @@ struct RationalizeResult {
   std::uint64_t peak_associations = 0;
   int greedy_rounds = 0;
   std::uint64_t prism_geometries = 0;  ///< sub-prism enclosures computed
+  std::uint64_t cache_generations = 0; ///< times the full geometry cache was cleared
+  std::uint64_t peak_cache_entries = 0;
+  double resident_mib_after_phase_one = 0;  ///< measured resident set when phase II starts
   double seconds_volumes = 0, seconds_phase_one = 0, seconds_phase_two = 0;
 };
 
