@@ -783,7 +783,9 @@ SolveResult solve(const Problem& problem, const SolverOptions& options, Progress
     newton.max_violation = problem.max_violation(newton.x.data());
     newton.term_values.clear();
     for (const auto& t : problem.terms) newton.term_values.push_back({t.term->name(), t.term->value(newton.x.data())});
-    if (newton.success || options.method == SolverMethod::Newton) return newton;
+    // A time cap covers both attempts: no Ipopt once Newton used it up.
+    const bool out_of_time = options.time_limit > 0 && newton.seconds_total >= options.time_limit;
+    if (newton.success || options.method == SolverMethod::Newton || out_of_time) return newton;
     why = "Newton stopped: " + newton.status + " after " + std::to_string(newton.iterations) + " iterations";
   } else if (options.method == SolverMethod::Newton) {
     newton.x = problem.start;
@@ -793,7 +795,9 @@ SolveResult solve(const Problem& problem, const SolverOptions& options, Progress
     return newton;
   }
   progress("optimize", -1, "Ipopt (" + why + ")");
-  SolveResult r = solve_ipopt(problem, options, progress);
+  SolverOptions rest = options;
+  if (options.time_limit > 0) rest.time_limit = options.time_limit - newton.seconds_total;
+  SolveResult r = solve_ipopt(problem, rest, progress);
   r.method_note = why;
   if (reduced) {
     r.newton_iterations = newton.iterations;
