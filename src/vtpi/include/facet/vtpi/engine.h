@@ -7,7 +7,8 @@
 //
 // Every block supplies its value, its gradient/Jacobian and its Hessian as lower-triangle
 // triplets with a fixed sparsity pattern (after CoMISo's NProblemInterface); check_derivatives()
-// compares them with central finite differences. solve() runs Ipopt (exact Hessian, MUMPS).
+// compares them with central finite differences. solve() runs Ipopt (exact Hessian, MUMPS) or,
+// where the planes carry no energy, the Newton path on the points-only form (newton.h).
 #include <limits>
 #include <memory>
 #include <string>
@@ -103,7 +104,8 @@ enum class SolverMethod {
 
 struct SolverOptions {
   SolverMethod method = SolverMethod::Auto;
-  /// Ipopt's overall (scaled) NLP tolerance.
+  /// Ipopt's overall (scaled) NLP tolerance; Newton: the dual residual relative to
+  /// max(1, max |lambda|).
   double tolerance = 1e-9;
   /// Absolute constraint violation accepted at the solution (the model is normalized to a unit
   /// bounding box by the applications, so this is relative to the model's size).
