@@ -105,24 +105,9 @@ TEST(Parachute, SeparatingAxisTestHasNoFalseNegatives) {
   std::uniform_real_distribution<double> u(-1, 1);
   int separated = 0, hits = 0;
   for (int trial = 0; trial < 3000; ++trial) {
-    AnglePrism p;
-    for (auto& c : p.corners) c = Vec3(u(rng), u(rng), u(rng));
-    p.margin = 0;
-    // Fill the derived fields through a real enclosure's layout: recompute box and normals.
-    p.lo = p.hi = p.corners[0];
-    for (const auto& c : p.corners) { p.lo = p.lo.cwiseMin(c); p.hi = p.hi.cwiseMax(c); }
-    int t = 0;
-    for (int a = 0; a < 6; ++a)
-      for (int b = a + 1; b < 6; ++b)
-        for (int c = b + 1; c < 6; ++c, ++t) {
-          p.normals[t] = (p.corners[b] - p.corners[a]).cross(p.corners[c] - p.corners[a]);
-          p.pmin[t] = 1e300;
-          p.pmax[t] = -1e300;
-          for (const auto& q : p.corners) {
-            p.pmin[t] = std::min(p.pmin[t], p.normals[t].dot(q));
-            p.pmax[t] = std::max(p.pmax[t], p.normals[t].dot(q));
-          }
-        }
+    std::array<Vec3, 6> corners;
+    for (auto& c : corners) c = Vec3(u(rng), u(rng), u(rng));
+    const AnglePrism p = enclosure_from_corners(corners, 0.0);
     const Vec3 centre(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
     const double half = 0.05 + 0.3 * (u(rng) + 1) / 2;
     const Vec3 lo = centre - Vec3::Constant(half), hi = centre + Vec3::Constant(half);
@@ -154,25 +139,9 @@ TEST(Parachute, OctantMaskAgreesWithTheSingleBoxTest) {
   std::uniform_real_distribution<double> u(-1, 1);
   int some = 0, none = 0, all = 0;
   for (int trial = 0; trial < 4000; ++trial) {
-    AnglePrism p;
-    for (auto& c : p.corners) c = Vec3(u(rng), u(rng), u(rng)) * (0.2 + 0.8 * (u(rng) + 1) / 2);
-    p.margin = trial % 3 == 0 ? 0.0 : 0.02 * (u(rng) + 1);
-    p.lo = p.hi = p.corners[0];
-    for (const auto& c : p.corners) { p.lo = p.lo.cwiseMin(c); p.hi = p.hi.cwiseMax(c); }
-    p.lo -= Vec3::Constant(p.margin);
-    p.hi += Vec3::Constant(p.margin);
-    int t = 0;
-    for (int a = 0; a < 6; ++a)
-      for (int b = a + 1; b < 6; ++b)
-        for (int c = b + 1; c < 6; ++c, ++t) {
-          p.normals[t] = (p.corners[b] - p.corners[a]).cross(p.corners[c] - p.corners[a]);
-          p.pmin[t] = 1e300;
-          p.pmax[t] = -1e300;
-          for (const auto& q : p.corners) {
-            p.pmin[t] = std::min(p.pmin[t], p.normals[t].dot(q));
-            p.pmax[t] = std::max(p.pmax[t], p.normals[t].dot(q));
-          }
-        }
+    std::array<Vec3, 6> corners;
+    for (auto& c : corners) c = Vec3(u(rng), u(rng), u(rng)) * (0.2 + 0.8 * (u(rng) + 1) / 2);
+    const AnglePrism p = enclosure_from_corners(corners, trial % 3 == 0 ? 0.0 : 0.02 * (u(rng) + 1));
     const Vec3 corner(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
     const double size = 0.05 + 0.5 * (u(rng) + 1) / 2;
     std::array<Vec3, 8> lo, hi;

@@ -112,6 +112,27 @@ AnglePrism angle_prism(const PrismVolume& prism, const BaseTriangle& base, int l
   return enclosure_from_corners(image, 2 * remainder + 1e-12);
 }
 
+namespace {
+
+/// e x unit_d (d = 0, 1, 2), written out: the SAT axes of a hull edge against the box axes.
+Vec3 cross_unit(const Vec3& e, int d) {
+  if (d == 0) return Vec3(0, e.z(), -e.y());
+  if (d == 1) return Vec3(-e.z(), 0, e.x());
+  return Vec3(e.y(), -e.x(), 0);
+}
+
+/// The interval of the corners projected on `axis`.
+void project(const std::array<Vec3, 6>& corners, const Vec3& axis, double& pmin, double& pmax) {
+  pmin = std::numeric_limits<double>::infinity(), pmax = -pmin;
+  for (const auto& q : corners) {
+    const double s = axis.dot(q);
+    pmin = std::min(pmin, s);
+    pmax = std::max(pmax, s);
+  }
+}
+
+}  // namespace
+
 AnglePrism enclosure_from_corners(const std::array<Vec3, 6>& corners, double margin) {
   AnglePrism out;
   out.corners = corners;
@@ -128,16 +149,8 @@ AnglePrism enclosure_from_corners(const std::array<Vec3, 6>& corners, double mar
   for (int a = 0; a < 6; ++a)
     for (int b = a + 1; b < 6; ++b)
       for (int c = b + 1; c < 6; ++c, ++t) {
-        const Vec3 n = (out.corners[b] - out.corners[a]).cross(out.corners[c] - out.corners[a]);
-        out.normals[t] = n;
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (const auto& q : out.corners) {
-          const double d = n.dot(q);
-          lo = std::min(lo, d);
-          hi = std::max(hi, d);
-        }
-        out.pmin[t] = lo;
-        out.pmax[t] = hi;
+        out.normals[t] = (out.corners[b] - out.corners[a]).cross(out.corners[c] - out.corners[a]);
+        project(out.corners, out.normals[t], out.pmin[t], out.pmax[t]);
       }
   return out;
 }
@@ -161,17 +174,9 @@ bool overlaps(const AnglePrism& p, const Vec3& lo_in, const Vec3& hi_in) {
     for (int b = a + 1; b < 6; ++b) {
       const Vec3 e = p.corners[b] - p.corners[a];
       for (int d = 0; d < 3; ++d) {
-        // axis = e x unit_d, written out.
-        Vec3 axis;
-        if (d == 0) axis = Vec3(0, e.z(), -e.y());
-        else if (d == 1) axis = Vec3(-e.z(), 0, e.x());
-        else axis = Vec3(e.y(), -e.x(), 0);
-        double pmin = std::numeric_limits<double>::infinity(), pmax = -pmin;
-        for (const auto& q : p.corners) {
-          const double s = axis.dot(q);
-          pmin = std::min(pmin, s);
-          pmax = std::max(pmax, s);
-        }
+        const Vec3 axis = cross_unit(e, d);
+        double pmin, pmax;
+        project(p.corners, axis, pmin, pmax);
         const double c = axis.dot(centre), r = half.dot(axis.cwiseAbs());
         const double slack = 1e-12 * (std::abs(c) + r + std::abs(pmin) + std::abs(pmax));
         if (pmin > c + r + slack || pmax < c - r - slack) return false;
@@ -206,16 +211,9 @@ std::uint8_t overlaps_octants(const AnglePrism& p, const std::array<Vec3, 8>& lo
     for (int b = a + 1; b < 6 && mask; ++b) {
       const Vec3 e = p.corners[b] - p.corners[a];
       for (int d = 0; d < 3 && mask; ++d) {
-        Vec3 axis;
-        if (d == 0) axis = Vec3(0, e.z(), -e.y());
-        else if (d == 1) axis = Vec3(-e.z(), 0, e.x());
-        else axis = Vec3(e.y(), -e.x(), 0);
-        double pmin = std::numeric_limits<double>::infinity(), pmax = -pmin;
-        for (const auto& q : p.corners) {
-          const double s = axis.dot(q);
-          pmin = std::min(pmin, s);
-          pmax = std::max(pmax, s);
-        }
+        const Vec3 axis = cross_unit(e, d);
+        double pmin, pmax;
+        project(p.corners, axis, pmin, pmax);
         test_axis(axis, pmin, pmax);
       }
     }
