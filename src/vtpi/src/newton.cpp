@@ -214,7 +214,7 @@ class MumpsLdlt {
 };
 
 struct Block {
-  std::size_t jac_begin = 0, jac_count = 0, hess_begin = 0, hess_count = 0;
+  std::size_t jac_begin = 0, hess_begin = 0, hess_count = 0;
   int row = 0;
 };
 
@@ -248,7 +248,6 @@ class Sqp {
       b.row = m_;
       b.jac_begin = jac_.size();
       c->jacobian_pattern(jac_);
-      b.jac_count = jac_.size() - b.jac_begin;
       for (std::size_t k = b.jac_begin; k < jac_.size(); ++k) jac_[k].row += m_;
       b.hess_begin = hess_con_.size();
       c->hessian_pattern(hess_con_);
@@ -364,20 +363,6 @@ class Sqp {
       if (const int c = free_[jac_[k].col]; c >= 0) out[c] += jac_values_[k] * v[jac_[k].row];
     return out;
   }
-  // dx^T W dx with W the assembled (unregularized) Hessian block of the KKT matrix.
-  double curvature(const Eigen::VectorXd& dx) const {
-    double s = 0;
-    auto add = [&](const std::vector<Entry>& pat, const std::vector<double>& val) {
-      for (std::size_t k = 0; k < pat.size(); ++k) {
-        const int a = free_[pat[k].row], b = free_[pat[k].col];
-        if (a < 0 || b < 0) continue;
-        s += (a == b ? 1.0 : 2.0) * val[k] * dx[a] * dx[b];
-      }
-    };
-    add(hess_term_, term_values_);
-    add(hess_con_, con_values_);
-    return s;
-  }
   void set_point(std::vector<double>& full, const Eigen::VectorXd& x) const {
     for (int k = 0; k < n_; ++k) full[vars_[k]] = x[k];
   }
@@ -439,8 +424,8 @@ SolveResult Sqp::run() {
   // projected: each grouped constraint row's lambda_r Hess g_r replaced by its PSD part
   // (eigenvalues clamped at 0), which makes W positive definite (a convexified model) where
   // the exact one lacks the inertia of a minimizer.
+  // The Hessians must have been evaluated at the current point (hessians()).
   auto assemble = [&](bool projected) {
-    hessians(xfull, lambda);
     std::fill(base.begin(), base.end(), 0.0);
     for (std::size_t k = 0; k < term_slot_.size(); ++k)
       if (term_slot_[k] >= 0) base[term_slot_[k]] += term_values_[k];
@@ -525,6 +510,7 @@ SolveResult Sqp::run() {
   auto factorize_exact_or_projected = [&](double floor, double& dw, bool& projected, bool allow_projection) {
     projected = false;
     dw = floor;
+    hessians(xfull, lambda);
     assemble(false);
     int ok = factorize(floor);
     if (ok < 0 && delta_c == 0) delta_c = 1e-8, ok = factorize(floor);
