@@ -582,10 +582,8 @@ SolveResult Sqp::run() {
       Eigen::VectorXd grad1, g1;
       gradient(trial_full, grad1);
       constraints(trial_full, g1);
-      const std::vector<double> jac_saved = jac_values_;
-      jacobian(trial_full);
+      jacobian(trial_full);  // J(x) itself is not needed again: the factorization holds it
       const Eigen::VectorXd fx = grad1 + jt(lp);
-      jac_values_ = jac_saved;
       Eigen::VectorXd cx, cy;
       const bool finite = kkt_solve(-fx, -(g1 - s_new * g0), cx, cy);
       const double theta = finite ? cx.norm() / std::max(dx.norm(), 1e-300) : HUGE_VAL;
