@@ -193,6 +193,7 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
       res.seconds_setup += setup_clock.seconds();
       setup_clock.restart();
       res.solve = solve(prob, o.solver, progress);
+      setup_clock.restart();  // a retry's setup must not count this solve
       ++res.solves;
       res.iterations += res.solve.iterations;
       res.seconds_optimizer += res.solve.seconds_optimizer;

@@ -1,0 +1,108 @@
+// Benchmark of planar dual meshes (Section 3.4) against the dissertation's run times.
+//
+// The dissertation reports, for Ipopt + MA57 on an i7 of 2013: DECOCUBE (960 triangles) 5 s with
+// E_pos only, 50 s with E_pos + E_norm, 90 s with fairing as well; KITTEN (3352 triangles) 360 s
+// with E_pos + E_norm, 1300 s with higher fairing. Neither mesh is in ../shared/data, so closed
+// meshes of the same sizes stand in (helmet, anchor, rotor ~1000 triangles; elk, couplingdown
+// ~3300-3700 triangles). The weights of those runs are not given; the configurations here are
+// ours and printed with every row:
+//   pos        w_pos 1
+//   pos+norm   w_pos 1, w_norm 0.1
+//   pos+fair   w_pos 1, w_norm 0.1, w_fair 0.1
+//
+//   facet_bench_vtpi_dualize [DATA] [--configs pos,norm,fair] [--solver auto|newton|ipopt]
+//   facet_bench_vtpi_dualize mesh FILE [--configs ...]
+// One Markdown row per run (CPU time of the process included, since the machine may be shared).
+#include <sys/resource.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "facet/core/io.h"
+#include "facet/core/report.h"
+#include "facet/vtpi/dualize.h"
+#include "facet/vtpi/planarize.h"
+
+using namespace facet;
+namespace fs = std::filesystem;
+
+namespace {
+
+vtpi::SolverMethod g_method = vtpi::SolverMethod::Ipopt;
+
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void header() {
+  std::printf("| mesh | triangles | config | solver | solves | iterations | t_opt (s) | wall (s) | cpu (s) | "
+              "max planarity | self-intersecting pairs | status |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+}
+
+void run(const std::string& name, const PolyMesh& mesh, const std::string& config) {
+  vtpi::DualizeOptions o;
+  o.w_norm = config == "pos" ? 0.0 : 0.1;
+  o.w_fair = config == "fair" ? 0.1 : 0.0;
+  o.solver.method = g_method;
+  const double cpu0 = cpu_seconds();
+  Stopwatch clock;
+  const auto r = vtpi::dualize(mesh, o, Progress::none());
+  const double wall = clock.seconds(), cpu = cpu_seconds() - cpu0;
+  std::printf("| %s | %zu | %s | %s | %d | %d | %.2f | %.2f | %.2f | %.1e | %ld | %s |\n", name.c_str(),
+              mesh.n_faces(), config == "pos" ? "pos" : config == "norm" ? "pos+norm" : "pos+norm+fair",
+              r.solve.method.c_str(), r.solves, r.iterations, r.seconds_optimizer, wall, cpu,
+              vtpi::worst_planarity(r.after), r.self_intersecting_pairs,
+              r.success ? "ok" : r.status.c_str());
+  std::fflush(stdout);
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');) out.push_back(item);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> pos, configs{"pos", "norm", "fair"};
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--configs") && i + 1 < argc) configs = split(argv[++i]);
+    else if (!std::strcmp(argv[i], "--solver") && i + 1 < argc) {
+      const std::string m = argv[++i];
+      g_method = m == "newton" ? vtpi::SolverMethod::Newton : m == "auto" ? vtpi::SolverMethod::Auto : vtpi::SolverMethod::Ipopt;
+    } else pos.push_back(argv[i]);
+  }
+  for (const auto& c : configs)
+    if (c != "pos" && c != "norm" && c != "fair")
+      return std::fprintf(stderr, "unknown config '%s' (pos, norm, fair)\n", c.c_str()), 2;
+  try {
+    header();
+    if (!pos.empty() && pos[0] == "mesh") {
+      if (pos.size() < 2) return std::fprintf(stderr, "usage: mesh FILE [--configs ...]\n"), 2;
+      const PolyMesh m = read_mesh(pos[1]);
+      for (const auto& c : configs) run(fs::path(pos[1]).filename().string(), m, c);
+      return 0;
+    }
+    const fs::path data = pos.empty() ? fs::path(FACET_DEFAULT_DATA_DIR) : fs::path(pos[0]);
+    for (const char* f : {"closed/helmet.off", "closed/anchor.off", "closed/rotor.off", "closed/elk.off",
+                          "closed/couplingdown.off"}) {
+      if (!fs::exists(data / f)) continue;
+      const PolyMesh m = read_mesh(data / f);
+      for (const auto& c : configs) run(fs::path(f).filename().string(), m, c);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
