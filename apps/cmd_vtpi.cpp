@@ -397,6 +397,7 @@ int run_dualize(DualizeCli& c, json& report) {
   json q;
   q["after"] = to_json(r.after);
   q["self_intersecting_face_pairs"] = r.self_intersecting_pairs;
+  q["non_simple_faces"] = r.non_simple_faces;
   json out;
   out["face_points"] = r.face_points;
   out["boundary_edge_points"] = r.edge_points;
@@ -466,9 +467,9 @@ int run_dualize(DualizeCli& c, json& report) {
   char line[300];
   std::snprintf(line, sizeof line,
                 "dual of %zu vertices / %zu faces: %zu faces, planarity %.3g, %ld self-intersecting "
-                "face pairs, %d iterations, %.2f s",
+                "face pairs, %ld non-simple faces, %d iterations, %.2f s",
                 mesh.n_vertices(), mesh.n_faces(), written.n_faces(), worst,
-                r.self_intersecting_pairs, r.iterations, r.seconds_optimizer + r.seconds_function);
+                r.self_intersecting_pairs, r.non_simple_faces, r.iterations, r.seconds_optimizer + r.seconds_function);
   cli::say(c.common, line);
   return 0;
 }

@@ -105,3 +105,43 @@ TEST(VtpiDualize, TpiSingularOnCylinderVtpiFine) {
   EXPECT_EQ(s.singular_faces, 0u);
   EXPECT_TRUE(s.success) << s.status;
 }
+
+namespace {
+
+PolyMesh soup_mesh(std::vector<Vec3> points, std::vector<std::vector<int>> faces) {
+  PolygonSoup soup;
+  soup.points = std::move(points);
+  soup.faces = std::move(faces);
+  return build_polymesh(soup, "test mesh");
+}
+
+}  // namespace
+
+// A non-convex face whose fan from its first corner covers its neighbour: the faces touch only
+// along their shared edges, so no pair may be reported (a fan triangulation reported one).
+TEST(VtpiDualize, SelfIntersectionsOfNonConvexFacesAreExact) {
+  const std::vector<Vec3> p{{2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}, {0, 0, 0}, {2, 2, 0}};
+  const PolyMesh l_and_notch = soup_mesh(p, {{0, 1, 2, 3, 4, 5}, {2, 1, 6, 3}});
+  const auto si = vtpi::count_self_intersections(l_and_notch);
+  EXPECT_EQ(si.face_pairs, 0);
+  EXPECT_EQ(si.non_simple_faces, 0);
+
+  // The notch square lifted through the L-shape's plane: a real intersection.
+  std::vector<Vec3> q = p;
+  q.push_back({1.2, 1.2, -0.5});
+  q.push_back({1.8, 1.2, -0.5});
+  q.push_back({1.8, 1.2, 0.5});
+  q.push_back({1.2, 1.2, 0.5});
+  q.push_back({0.5, 0.5, -0.5});
+  q.push_back({1.5, 0.5, -0.5});
+  q.push_back({1.5, 0.5, 0.5});
+  q.push_back({0.5, 0.5, 0.5});
+  const auto crossing = vtpi::count_self_intersections(soup_mesh(q, {{0, 1, 2, 3, 4, 5}, {11, 12, 13, 14}}));
+  EXPECT_EQ(crossing.face_pairs, 1);  // the square at y = 0.5 cuts the L (inside it)
+  const auto outside = vtpi::count_self_intersections(soup_mesh(q, {{0, 1, 2, 3, 4, 5}, {7, 8, 9, 10}}));
+  EXPECT_EQ(outside.face_pairs, 0);  // the square at y = 1.2 stands in the notch, outside the L
+
+  // A bowtie is not a simple polygon.
+  const PolyMesh bowtie = soup_mesh({{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2, 3}});
+  EXPECT_EQ(vtpi::count_self_intersections(bowtie).non_simple_faces, 1);
+}

@@ -226,7 +226,9 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
   if (o.count_self_intersections) {
     progress("self-intersections", -1, "CGAL, exact predicates");
     Stopwatch w;
-    res.self_intersecting_pairs = count_self_intersecting_face_pairs(res.mesh);
+    const SelfIntersections si = count_self_intersections(res.mesh);
+    res.self_intersecting_pairs = si.face_pairs;
+    res.non_simple_faces = si.non_simple_faces;
     res.seconds_self_intersections = w.seconds();
   }
 

@@ -86,14 +86,23 @@ struct DualizeResult {
   int first_singular_face = -1;
   /// Pairs of output faces that intersect other than in shared vertices/edges; -1 if not counted.
   long self_intersecting_pairs = -1;
+  /// Output faces that are not simple polygons; -1 if not counted.
+  long non_simple_faces = -1;
   double seconds_self_intersections = 0;
   double normalization_scale = 1;
 };
 
 DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& options, Progress& progress);
 
-/// Pairs of faces of `mesh` (polygons, fan-triangulated) that intersect other than along what
-/// they share; CGAL exact predicates. Degenerate fan triangles are skipped.
-long count_self_intersecting_face_pairs(const PolyMesh& mesh);
+struct SelfIntersections {
+  /// Pairs of faces that intersect other than along what they share.
+  long face_pairs = 0;
+  /// Faces that are not simple polygons (e.g. bowtie faces); tested as fans from their first
+  /// corner.
+  long non_simple_faces = 0;
+};
+/// Self-intersections of a mesh of planar faces: every face triangulated exactly (ear clipping;
+/// a fan would cover more than a non-convex face), CGAL's exact predicates.
+SelfIntersections count_self_intersections(const PolyMesh& mesh);
 
 }  // namespace facet::vtpi
