@@ -270,10 +270,6 @@ SolveResult solve_ipopt(const Problem& problem, const SolverOptions& options, Pr
   opt.SetNumericValue("acceptable_constr_viol_tol", options.constraint_tolerance);
   opt.SetIntegerValue("max_iter", options.max_iterations);
   opt.SetStringValue("mu_strategy", options.mu_strategy);
-  // AMD ordering instead of MUMPS's automatic choice (METIS here): the same iterations at
-  // 0.6-0.9x the CPU time on duals, planarization and space frames (measured, docs/vtpi.md).
-  // --ipopt mumps_pivot_order=N overrides it.
-  opt.SetIntegerValue("mumps_pivot_order", 0);
   for (const auto& [name, value] : options.ipopt_options) {
     double v = 0;
     bool ok = false;
