@@ -384,6 +384,7 @@ int run_dualize(DualizeCli& c, json& report) {
   opts["w_vec"] = o.w_vec;
   opts["w_len"] = o.w_len;
   opts["retry_fairing"] = o.retry_fairing;
+  opts["retry_normals"] = o.retry_normals;
   opts["planarity_tolerance"] = o.planarity_tolerance;
   opts["tpi_singular_ratio"] = o.tpi_singular_ratio;
   opts["count_self_intersections"] = o.count_self_intersections;
@@ -411,6 +412,7 @@ int run_dualize(DualizeCli& c, json& report) {
     report["solver"]["solves"] = r.solves;
     report["solver"]["iterations_total"] = r.iterations;
     report["solver"]["w_fair_used"] = r.w_fair_used;
+    report["solver"]["w_norm_used"] = r.w_norm_used;
     if (!r.first_failure.empty()) report["solver"]["first_solve_failed"] = r.first_failure;
     for (const auto& [name, value] : r.energies) report["energies"][name] = value;
   }
@@ -493,6 +495,9 @@ void register_dualize(CLI::App& app) {
   sub->add_option("--w-len", c->o.w_len, "E_len weight over dual edges")->capture_default_str();
   sub->add_option("--retry-fairing", c->o.retry_fairing,
                   "If Ipopt fails (not by a cap), solve again with this w_fair (0: no retry)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--retry-normals", c->o.retry_normals,
+                  "If that fails too, solve again with this w_norm (0: no retry)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_option("--planarity-tol", c->o.planarity_tolerance, "Largest k-gon planarity accepted")
       ->capture_default_str()->check(CLI::PositiveNumber);

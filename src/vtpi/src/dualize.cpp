@@ -130,7 +130,7 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
     res.seconds_setup = setup_clock.seconds();
   } else {
     const Layout l{np, nv, 0};
-    auto run = [&](double w_fair) {
+    auto run = [&](double w_fair, double w_norm) {
       Problem prob;
       prob.allocate(l);
       std::vector<Incidence> inc;
@@ -150,7 +150,7 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
       std::vector<std::array<double, 3>> pref(np);
       for (int j = 0; j < np; ++j) pref[j] = arr(d.preferred[j]);
       prob.add_term(make_position_term(l, pref), o.w_pos);
-      if (o.w_norm != 0) prob.add_term(std::make_shared<NormalTerm>(l, normals), o.w_norm);
+      if (w_norm != 0) prob.add_term(std::make_shared<NormalTerm>(l, normals), w_norm);
       if (o.w_off != 0)
         prob.add_term(std::make_shared<OffsetTerm>(l, std::vector<double>(nv, o.offset / norm.scale)),
                       o.w_off);
@@ -201,18 +201,27 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
       res.energies = res.solve.term_values;
 
     };
-    res.w_fair_used = o.w_fair;
-    run(o.w_fair);
-    // Caps (time, iterations) are the user's; anything else gets one regularized retry.
-    const bool capped = res.solve.status.find("time") != std::string::npos ||
-                        res.solve.status.find("maximum") != std::string::npos;
-    if (!res.solve.success && !capped && o.retry_fairing > o.w_fair) {
-      res.first_failure = res.solve.status;
-      progress("optimize", -1, "Ipopt: " + res.solve.status + "; retrying with w_fair " +
-                                   std::to_string(o.retry_fairing));
-      res.w_fair_used = o.retry_fairing;
-      run(o.retry_fairing);
-    }
+    res.w_fair_used = o.w_fair, res.w_norm_used = o.w_norm;
+    run(o.w_fair, o.w_norm);
+    // Caps (time, iterations) are the user's; anything else gets up to two regularized retries
+    // from the start: a little fairing, then (if that fails too) a little E_norm. Pure E_pos
+    // duals are ill-conditioned where tangent planes are nearly parallel or meet at sharp
+    // features; whether Ipopt gets through depends even on rounding (couplingdown.off fails
+    // both times with one BLAS thread and is solved with w_norm 0.01, docs/vtpi.md).
+    auto capped = [&] {
+      return res.solve.status.find("time") != std::string::npos ||
+             res.solve.status.find("maximum") != std::string::npos;
+    };
+    auto retry = [&](double w_fair, double w_norm, const std::string& what) {
+      if (res.first_failure.empty()) res.first_failure = res.solve.status;
+      progress("optimize", -1, "Ipopt: " + res.solve.status + "; retrying with " + what);
+      res.w_fair_used = w_fair, res.w_norm_used = w_norm;
+      run(w_fair, w_norm);
+    };
+    if (!res.solve.success && !capped() && o.retry_fairing > o.w_fair)
+      retry(o.retry_fairing, o.w_norm, "w_fair " + std::to_string(o.retry_fairing));
+    if (!res.solve.success && !capped() && o.retry_normals > o.w_norm)
+      retry(o.w_fair, o.retry_normals, "w_norm " + std::to_string(o.retry_normals));
     for (int j = 0; j < np; ++j) x[j] = detail::vec(res.solve.x.data() + l.point(j));
   }
 

@@ -51,6 +51,9 @@ struct DualizeOptions {
   /// w_fair = retry_fairing (a little fairing regularizes nearly singular plane triples; the
   /// report says so). 0: no retry.
   double retry_fairing = 0.01;
+  /// If that fails too (or there was none) and w_norm is below this, solve once more from the
+  /// start with the user's w_fair and w_norm = retry_normals (the report says so). 0: no retry.
+  double retry_normals = 0.01;
   /// Largest planarity (k-gon measure) accepted in the output.
   double planarity_tolerance = 1e-9;
   /// TPI: faces whose N has sigma_min / sigma_max below this are singular.
@@ -75,7 +78,7 @@ struct DualizeResult {
   int iterations = 0;                  ///< over all solves
   int solves = 0;
   std::string first_failure;           ///< status of the failed first solve, if retried
-  double w_fair_used = 0;
+  double w_fair_used = 0, w_norm_used = 0;
   double seconds_optimizer = 0, seconds_function = 0, seconds_setup = 0;
   std::vector<std::pair<std::string, double>> energies;
   PlanarityReport after;
