@@ -24,6 +24,7 @@ struct SpaceFrameCli {
   std::string input, outdir;
   vtpi::SpaceFrameOptions o;
   std::vector<std::string> ipopt;
+  std::string boundary = "closed";
   bool no_vertex = false, no_face = false, no_edge = false, keep_partial = false, strict = false, all_edge_rows = false;
 };
 
@@ -64,6 +65,7 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
   o.face_constraints = !c.no_face;
   o.edge_constraints = !c.no_edge;
   o.edge_active_set = !c.all_edge_rows;
+  o.boundary = c.boundary == "open" ? vtpi::BoundaryMode::Open : vtpi::BoundaryMode::Closed;
 
   Stopwatch clock;
   json t;
@@ -80,6 +82,7 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
   t["read"] = clock.seconds();
   json opts;
   opts["offset"] = o.offset;
+  opts["boundary"] = c.boundary;
   opts["w_pos"] = o.w_pos;
   opts["w_norm"] = o.w_norm;
   opts["w_off"] = o.w_off;
@@ -166,7 +169,8 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
   cli::record_output(report, primal_path);
   write_polygon_soup(dual_path, r.dual);
   cli::record_output(report, dual_path);
-  // Struts: primal nodes 0..nv-1, dual nodes nv..nv+nf-1.
+  // Struts: primal nodes 0..nv-1, dual nodes nv..nv+nd-1 (nd = nf + boundary edge nodes +
+  // corner nodes, in the order of dual.obj).
   const int nv = static_cast<int>(mesh.n_vertices());
   PolygonSoup frame;
   frame.points = primal_soup.points;
@@ -185,10 +189,22 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
     nodes += std::to_string(i) + ",primal,vertex " + std::to_string(i) + "," + num(p[0]) + "," +
              num(p[1]) + "," + num(p[2]) + "," + std::to_string(valence[i]) + ",\n";
   }
+  const int nf = static_cast<int>(mesh.n_faces());
+  const vtpi::DualLayout layout = vtpi::dual_layout(mesh, o.boundary);
   for (std::size_t j = 0; j < r.dual.points.size(); ++j) {
     const Vec3& p = r.dual.points[j];
     const int rep = r.node_class[j];
-    nodes += std::to_string(nv + j) + ",dual,triangle " + std::to_string(j) + "," + num(p[0]) + "," +
+    const int id = static_cast<int>(j);
+    std::string source;
+    if (id < nf) {
+      source = "triangle " + std::to_string(j);
+    } else if (id < layout.corner_id(0)) {
+      const auto& e = layout.edge_nodes[id - nf];
+      source = "boundary edge " + std::to_string(e[0]) + "-" + std::to_string(e[1]);
+    } else {
+      source = "corner of vertex " + std::to_string(layout.corner_nodes[id - layout.corner_id(0)]);
+    }
+    nodes += std::to_string(nv + j) + ",dual," + source + "," + num(p[0]) + "," +
              num(p[1]) + "," + num(p[2]) + "," + std::to_string(valence[nv + j]) + "," +
              (rep != static_cast<int>(j) ? std::to_string(nv + rep) : std::string()) + "\n";
   }
@@ -209,7 +225,12 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
   report["frame"] = {{"primal_nodes", nv},
                      {"dual_nodes", r.dual.points.size()},
                      {"dual_faces", r.dual.faces.size()},
-                     {"boundary_vertices_without_dual_face", r.boundary_vertices},
+                     {"boundary", c.boundary},
+                     {"boundary_vertices", r.boundary_vertices},
+                     {"boundary_edge_nodes", r.boundary_edge_nodes},
+                     {"corner_nodes", r.corner_nodes},
+                     {"boundary_vertices_without_dual_face",
+                      o.boundary == vtpi::BoundaryMode::Open ? r.boundary_vertices : 0},
                      {"struts", r.struts.size()},
                      {"strut_length", {{"min", lmin}, {"mean", lsum / std::max<std::size_t>(1, r.struts.size())}, {"max", lmax}}}};
 
@@ -218,7 +239,10 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
   progress("verify", -1, "planarity, inequalities and exact intersections from " + c.outdir);
   const PolyMesh primal_w = read_mesh(primal_path);
   const PolygonSoup dual_w = read_polygon_soup(dual_path);
-  if (dual_w.points.size() != mesh.n_faces() || primal_w.n_faces() != mesh.n_faces())
+  // The combinatorics again, from the written primal layer.
+  const vtpi::DualLayout layout_w = vtpi::dual_layout(primal_w, o.boundary);
+  if (static_cast<int>(dual_w.points.size()) != layout_w.nodes() ||
+      primal_w.n_faces() != mesh.n_faces() || dual_w.faces.size() != layout_w.faces.size())
     throw SolverError("spaceframe: the written layers do not match the input's element counts");
   std::vector<double> face_pl;
   for (const auto& f : dual_w.faces) {
@@ -231,12 +255,9 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
   v["dual_face_planarity"] = to_json(pl);
   const auto minima = vtpi::evaluate_inequalities(primal_w, dual_w.points, o.solver.constraint_tolerance);
   v["inequalities"] = minima_json(minima);
-  std::vector<std::array<int, 2>> struts_w;
-  for (auto f : primal_w.faces())
-    for (int i : face_vertex_ids(primal_w, f)) struts_w.push_back({i, f.idx()});
-  std::sort(struts_w.begin(), struts_w.end());  // the order of struts.csv, so ids agree
+  // Struts sorted as in struts.csv, so ids agree.
   const vtpi::LayerIntersections li =
-      vtpi::check_layer_intersections(primal_w, dual_w, r.dual_face_vertex, struts_w);
+      vtpi::check_layer_intersections(primal_w, dual_w, layout_w.face_vertex, layout_w.struts);
   v["intersections"] = {{"method", "CGAL exact predicates (Epick do_intersect), box-filtered"},
                         {"dual_face_x_primal_triangle_pairs", li.face_pairs},
                         {"strut_x_face_pairs", li.strut_hits},
@@ -338,6 +359,11 @@ void register_spaceframe(CLI::App& app) {
   sub->add_option("--separation-margin", c->o.separation_margin,
                   "Margin of the separation rows, as a fraction of the offset")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--boundary", c->boundary,
+                  "closed: dual faces of the boundary vertices too, closed by boundary edge and "
+                  "corner nodes (the layer reaches the border); open: interior vertices only "
+                  "(the dissertation's layer)")
+      ->capture_default_str()->check(CLI::IsMember({"closed", "open"}));
   sub->add_flag("--all-edge-rows", c->all_edge_rows,
                 "Give Ipopt every edge inequality from the start (default: added lazily)");
   sub->add_flag("--no-vertex-constraints", c->no_vertex, "Experiment: drop m_j^T(x_j - v_j) >= 0");

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <cmath>
 #include <random>
+#include <set>
 
 #include "facet/core/errors.h"
 #include "facet/core/generators.h"
@@ -45,10 +46,28 @@ void expect_ok(const DerivativeError& e, const char* what) {
 /// Every check a space frame must pass, recomputed from plain coordinates.
 /// `synclastic`: the design is doubly curved the same way everywhere, so the planar dual has no
 /// bowtie faces and must not intersect itself either.
+/// Boundary edges and vertices of a mesh, counted here (not by the library).
+std::pair<std::size_t, std::size_t> boundary_counts(const PolyMesh& mesh) {
+  std::size_t be = 0, bv = 0;
+  for (auto e : mesh.edges()) be += mesh.is_boundary(e) ? 1 : 0;
+  for (auto v : mesh.vertices()) bv += mesh.is_boundary(v) ? 1 : 0;
+  return {be, bv};
+}
+
 void expect_valid_frame(const PolyMesh& mesh, const SpaceFrameResult& r, const char* what,
-                        bool synclastic = true) {
+                        bool synclastic = true, BoundaryMode mode = BoundaryMode::Closed) {
   ASSERT_TRUE(r.success) << what << ": " << r.status;
-  ASSERT_EQ(r.dual.points.size(), mesh.n_faces()) << what;
+  const auto [be, bv] = boundary_counts(mesh);
+  if (mode == BoundaryMode::Closed) {
+    // One node per triangle, boundary edge and boundary vertex; one face per vertex.
+    ASSERT_EQ(r.dual.points.size(), mesh.n_faces() + be + bv) << what;
+    EXPECT_EQ(r.dual.faces.size(), mesh.n_vertices()) << what;
+    EXPECT_EQ(r.struts.size(), 3 * mesh.n_faces() + 2 * be + bv) << what;
+  } else {
+    ASSERT_EQ(r.dual.points.size(), mesh.n_faces()) << what;
+    EXPECT_EQ(r.dual.faces.size(), mesh.n_vertices() - bv) << what;
+    EXPECT_EQ(r.struts.size(), 3 * mesh.n_faces()) << what;
+  }
   EXPECT_FALSE(r.dual.faces.empty()) << what;
   double worst = 0;
   for (const auto& f : r.dual.faces) {
@@ -64,13 +83,16 @@ void expect_valid_frame(const PolyMesh& mesh, const SpaceFrameResult& r, const c
     EXPECT_TRUE(m.satisfied) << what << " " << m.family << " min " << m.min_value << " at " << m.where;
     EXPECT_GT(m.rows, 0) << what << " " << m.family;
   }
+  if (mode == BoundaryMode::Closed && be > 0) {
+    // The boundary rows are recomputed too: one per edge node, one or two per corner node.
+    EXPECT_GE(minima[0].rows, static_cast<long>(mesh.n_faces() + be + bv)) << what;
+  }
   const auto li = check_layer_intersections(mesh, r.dual, r.dual_face_vertex, r.struts);
   EXPECT_EQ(li.face_pairs, 0) << what << (li.examples.empty() ? "" : li.examples[0]);
   EXPECT_EQ(li.strut_hits, 0) << what << (li.examples.empty() ? "" : li.examples[0]);
   if (synclastic) {
     EXPECT_EQ(li.dual_self_pairs, 0) << what << (li.examples.empty() ? "" : li.examples[0]);
   }
-  EXPECT_EQ(r.struts.size(), 3 * mesh.n_faces()) << what;
 }
 
 }  // namespace
@@ -142,7 +164,6 @@ TEST(SpaceFrame, Hemisphere) {
   o.offset = 0.08;
   const auto r = spaceframe(mesh, o, Progress::none());
   expect_valid_frame(mesh, r, "hemisphere");
-  EXPECT_EQ(r.dual.faces.size(), mesh.n_vertices() - static_cast<std::size_t>(r.boundary_vertices));
   // The offsets stay near H: the layer is at the requested distance.
   double mean = 0;
   for (double h : r.plane_offsets) mean += h;
@@ -157,6 +178,113 @@ TEST(SpaceFrame, ShellRoof) {
   const auto r = spaceframe(mesh, o, Progress::none());
   // The roof has a saddle between its domes: bowtie dual faces there are allowed.
   expect_valid_frame(mesh, r, "shell roof", false);
+}
+
+// --boundary open: the dissertation's layer, faces of the interior vertices only.
+TEST(SpaceFrame, OpenBoundaryIsTheDissertationsLayer) {
+  const PolyMesh mesh = generate::hemisphere(4);
+  SpaceFrameOptions o;
+  o.offset = 0.1;
+  o.boundary = BoundaryMode::Open;
+  const auto r = spaceframe(mesh, o, Progress::none());
+  expect_valid_frame(mesh, r, "open hemisphere", true, BoundaryMode::Open);
+  EXPECT_EQ(r.boundary_edge_nodes, 0);
+  EXPECT_EQ(r.corner_nodes, 0);
+}
+
+// The boundary rows use the Section 5.1 blocks with the boundary nodes as points: a boundary
+// edge node as the "right" node of an edge row, corner and edge nodes in vertex rows. Their
+// derivatives, at random points, against finite differences.
+TEST(SpaceFrameDerivatives, BoundaryRows) {
+  Random r;
+  const PolyMesh mesh = generate::hemisphere(2);
+  const DualLayout d = dual_layout(mesh, BoundaryMode::Closed);
+  const Layout l{d.nodes(), static_cast<int>(mesh.n_vertices()), 0};
+  std::vector<EdgeIntersectionConstraints::Row> edge;
+  std::vector<VertexIntersectionConstraints::Row> vertex;
+  for (std::size_t k = 0; k < d.edge_nodes.size(); ++k) {
+    const int id = d.triangles + static_cast<int>(k);
+    edge.push_back({id, d.edge_nodes[k][2], r.vec(), r.vec(), 0.7});
+    vertex.push_back({id, r.vec(), r.vec()});
+  }
+  for (std::size_t k = 0; k < d.corner_nodes.size(); ++k)
+    vertex.push_back({d.corner_id(static_cast<int>(k)), r.vec(), r.vec()});
+  EdgeIntersectionConstraints ec(l, edge);
+  VertexIntersectionConstraints vc(l, vertex);
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<double> x(l.size());
+    for (auto& v : x) v = r.uniform();
+    expect_ok(check_block(ec, x), "boundary edge rows");
+    expect_ok(check_block(vc, x), "boundary vertex rows");
+  }
+}
+
+// The layout of the closed layer, counted here: node ids, one face per vertex, a boundary
+// vertex's face = [edge node leaving, its triangles, edge node entering, corner node], struts
+// joining every node of face i to vertex i.
+TEST(SpaceFrame, ClosedLayoutCombinatorics) {
+  const PolyMesh mesh = generate::shell_roof(6);
+  const auto [be, bv] = boundary_counts(mesh);
+  ASSERT_GT(be, 0u);
+  const DualLayout d = dual_layout(mesh, BoundaryMode::Closed);
+  const int nf = static_cast<int>(mesh.n_faces());
+  EXPECT_EQ(d.nodes(), nf + static_cast<int>(be + bv));
+  ASSERT_EQ(d.faces.size(), mesh.n_vertices());
+  std::set<std::pair<int, int>> struts;
+  for (const auto& st : d.struts) struts.insert({st[0], st[1]});
+  std::size_t expected_struts = 0;
+  for (auto v : mesh.vertices()) {
+    const auto& f = d.faces[v.idx()];
+    EXPECT_EQ(d.face_vertex[v.idx()], v.idx());
+    std::set<int> tris;
+    for (auto t : mesh.vf_range(v)) tris.insert(t.idx());
+    std::set<int> in_face_tris;
+    for (int j : f)
+      if (j < nf) in_face_tris.insert(j);
+    EXPECT_EQ(in_face_tris, tris) << "vertex " << v.idx();
+    if (mesh.is_boundary(v)) {
+      ASSERT_EQ(f.size(), tris.size() + 3) << "vertex " << v.idx();
+      EXPECT_GE(f.front(), nf);
+      EXPECT_LT(f.front(), d.corner_id(0));
+      EXPECT_GE(f[f.size() - 2], nf);
+      EXPECT_LT(f[f.size() - 2], d.corner_id(0));
+      EXPECT_GE(f.back(), d.corner_id(0));
+      EXPECT_EQ(d.corner_nodes[f.back() - d.corner_id(0)], v.idx());
+      // The edge nodes are those of boundary edges at v.
+      for (int en : {f.front(), f[f.size() - 2]}) {
+        const auto& e = d.edge_nodes[en - nf];
+        EXPECT_TRUE(e[0] == v.idx() || e[1] == v.idx());
+        const auto h = mesh.find_halfedge(mesh.vertex_handle(e[0]), mesh.vertex_handle(e[1]));
+        EXPECT_TRUE(mesh.is_boundary(mesh.edge_handle(h)));
+        EXPECT_EQ(mesh.face_handle(h).idx(), e[2]);
+      }
+    } else {
+      EXPECT_EQ(f.size(), tris.size());
+    }
+    for (int j : f) EXPECT_TRUE(struts.count({v.idx(), j})) << v.idx() << " " << j;
+    expected_struts += f.size();
+  }
+  EXPECT_EQ(d.struts.size(), expected_struts);
+  EXPECT_EQ(d.struts.size(), 3 * mesh.n_faces() + 2 * be + bv);
+}
+
+// A corner node pushed behind the surface violates its vertex row in the file-based check.
+TEST(SpaceFrame, ChecksDetectBoundaryNodeBehindSurface) {
+  const PolyMesh mesh = generate::hemisphere(4);
+  SpaceFrameOptions o;
+  o.offset = 0.1;
+  auto r = spaceframe(mesh, o, Progress::none());
+  ASSERT_TRUE(r.success) << r.status;
+  const DualLayout d = dual_layout(mesh, BoundaryMode::Closed);
+  ASSERT_FALSE(d.corner_nodes.empty());
+  const int id = d.corner_id(0), v = d.corner_nodes[0];
+  const Vec3 p = to_eigen(mesh.point(mesh.vertex_handle(v)));
+  // The hemisphere's normals point outwards: move the corner node to the inside.
+  r.dual.points[id] = 0.8 * p;
+  const auto minima = evaluate_inequalities(mesh, r.dual.points, 1e-10);
+  EXPECT_FALSE(minima[0].satisfied);
+  EXPECT_NE(minima[0].where.find("corner node " + std::to_string(id)), std::string::npos)
+      << minima[0].where;
 }
 
 // The independent checks do fail: a dual node pushed through its triangle violates the vertex
@@ -243,16 +371,22 @@ TEST(SpaceFrame, SeparationLoopRemovesStrutHits) {
 // Where no separation row can be added (a strut that leaves its primal vertex behind the plane
 // of a nearby primal triangle of this noisy roof crosses it inside its own prism), the loop
 // stops and the frame fails, naming the strut and the triangle.
+// (The dissertation's open layer; the closed layer of the same roof passes: its boundary nodes
+// hold the border nodes in place.)
 TEST(SpaceFrame, SeparationLoopFailsCleanlyAndSaysWhere) {
   const PolyMesh mesh = jittered_roof(10, 0.1, 0.45, 0.02, 3);
   SpaceFrameOptions o;
   o.offset = 0.08;
+  o.boundary = BoundaryMode::Open;
   const auto r = spaceframe(mesh, o, Progress::none());
   EXPECT_FALSE(r.success);
   EXPECT_GT(r.separation_pairs_last, 0);
   EXPECT_NE(r.status.find("still intersect after"), std::string::npos) << r.status;
   EXPECT_NE(r.status.find("strut"), std::string::npos) << r.status;
   EXPECT_NE(r.status.find(" near ("), std::string::npos) << r.status;
+  o.boundary = BoundaryMode::Closed;
+  const auto closed = spaceframe(mesh, o, Progress::none());
+  expect_valid_frame(mesh, closed, "closed jittered roof", false);
 }
 
 // --merge-close: nodes closer than D become one node on all their planes (valence 4+), still
@@ -296,10 +430,20 @@ TEST(SpaceFrame, OffsetBeyondCurvatureRadiusFails) {
   const auto ok = spaceframe(inverted, o, Progress::none());
   EXPECT_TRUE(ok.success) << ok.status;
   o.offset = 1.5;
+  // The open layer converges to collapsed faces, which the planarity check names.
+  o.boundary = BoundaryMode::Open;
   const auto r = spaceframe(inverted, o, Progress::none());
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.status.find("vertex"), std::string::npos) << r.status;
   EXPECT_NE(r.status.find(" at ("), std::string::npos) << r.status;
+  // The closed layer is infeasible there (the border nodes cannot stay in front of the rim):
+  // Ipopt does not converge; the frame fails and names the worst constraint (capped here).
+  o.boundary = BoundaryMode::Closed;
+  o.solver.max_iterations = 150;
+  const auto c = spaceframe(inverted, o, Progress::none());
+  EXPECT_FALSE(c.success);
+  EXPECT_NE(c.status.find("Ipopt"), std::string::npos) << c.status;
+  EXPECT_NE(c.status.find("worst constraint"), std::string::npos) << c.status;
 }
 
 TEST(SpaceFrame, BadInput) {
@@ -323,16 +467,136 @@ TEST(SpaceFrameCli, WritesVerifiedFrame) {
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
   const PolygonSoup dual = read_polygon_soup(out / "dual.obj");
   const PolyMesh primal = read_mesh(out / "primal.obj");
-  EXPECT_EQ(dual.points.size(), primal.n_faces());
+  const auto [be, bv] = boundary_counts(primal);
+  EXPECT_EQ(dual.points.size(), primal.n_faces() + be + bv);
   std::ifstream csv(out / "struts.csv");
   std::string line;
   int lines = 0;
   while (std::getline(csv, line)) ++lines;
-  EXPECT_EQ(lines, 1 + 3 * static_cast<int>(primal.n_faces()));
+  EXPECT_EQ(lines, 1 + 3 * static_cast<int>(primal.n_faces()) + 2 * static_cast<int>(be) +
+                       static_cast<int>(bv));
   std::ifstream rep(out / "report.json");
   const std::string text((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"dual_face_x_primal_triangle_pairs\": 0"), std::string::npos);
   EXPECT_NE(text.find("\"status\": \"ok\""), std::string::npos);
+}
+
+namespace {
+/// `facet generate SHAPE -r RES`, then `facet spaceframe` with the default (closed) boundary, and
+/// every check from the written files: one planar dual face per primal vertex (boundary ones
+/// included), struts.csv joins each vertex exactly to the nodes of its dual face, the Section 5.1
+/// families and the boundary rows hold, no inter-layer intersection (exact test, struts read
+/// from struts.csv), and the corner nodes are near their vertices (the layer reaches the border).
+void check_closed_frame_from_files(const std::string& shape, int res, double offset) {
+  facet::test::TempDir dir;
+  const auto in = dir / (shape + ".obj");
+  auto gen = facet::test::run_cli("generate " + shape + " -r " + std::to_string(res) + " -o '" +
+                                  in.string() + "' --quiet");
+  ASSERT_EQ(gen.exit_code, 0) << gen.output;
+  const auto out = dir / "frame";
+  char off[32];
+  std::snprintf(off, sizeof off, "%.6g", offset);
+  const auto run = facet::test::run_cli("spaceframe '" + in.string() + "' -o '" + out.string() +
+                                        "' --offset " + off + " --quiet");
+  ASSERT_EQ(run.exit_code, 0) << shape << ": " << run.output;
+  const PolyMesh primal = read_mesh(out / "primal.obj");
+  const PolygonSoup dual = read_polygon_soup(out / "dual.obj");
+  const int nv = static_cast<int>(primal.n_vertices()), nf = static_cast<int>(primal.n_faces());
+  const auto [be, bv] = boundary_counts(primal);
+  ASSERT_GT(bv, 0u) << shape;
+  ASSERT_EQ(dual.faces.size(), primal.n_vertices()) << shape;
+  ASSERT_EQ(dual.points.size(), primal.n_faces() + be + bv) << shape;
+  std::size_t boundary_faces = 0;
+  for (int v = 0; v < nv; ++v) {
+    const auto& f = dual.faces[v];
+    std::vector<Vec3> c;
+    for (int k : f) c.push_back(dual.points[k]);
+    EXPECT_LT(polygon_planarity(c), 1e-9) << shape << ": dual face of vertex " << v;
+    const bool boundary = primal.is_boundary(primal.vertex_handle(v));
+    boundary_faces += boundary ? 1 : 0;
+    // A boundary vertex's face has its triangles' nodes and three boundary nodes.
+    std::size_t tris = 0;
+    for (auto t : primal.vf_range(primal.vertex_handle(v))) {
+      (void)t;
+      ++tris;
+    }
+    EXPECT_EQ(f.size(), tris + (boundary ? 3 : 0)) << shape << ": vertex " << v;
+  }
+  EXPECT_EQ(boundary_faces, bv);
+  // struts.csv: (primal node i, dual node nv + j) with j a node of face i, each such pair once.
+  std::set<std::pair<int, int>> expected, found;
+  for (int v = 0; v < nv; ++v)
+    for (int k : dual.faces[v]) expected.insert({v, k});
+  std::vector<std::array<int, 2>> struts;
+  {
+    std::ifstream csv(out / "struts.csv");
+    std::string line;
+    std::getline(csv, line);
+    while (std::getline(csv, line)) {
+      int id = 0, i = 0, j = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%d", &id, &i, &j), 3) << line;
+      EXPECT_EQ(id, static_cast<int>(struts.size()));
+      struts.push_back({i, j - nv});
+      EXPECT_TRUE(found.insert({i, j - nv}).second) << "duplicate strut " << line;
+    }
+  }
+  EXPECT_EQ(found, expected) << shape;
+  EXPECT_EQ(struts.size(), 3 * primal.n_faces() + 2 * be + bv);
+  const auto minima = evaluate_inequalities(primal, dual.points, 1e-10);
+  for (const auto& m : minima)
+    EXPECT_TRUE(m.satisfied) << shape << " " << m.family << " min " << m.min_value << " at " << m.where;
+  EXPECT_GE(minima[0].rows, static_cast<long>(nf + be + bv));
+  EXPECT_GE(minima[1].rows, nv);  // every vertex has a face of >= 3 nodes now
+  EXPECT_EQ(minima[2].rows, static_cast<long>(primal.n_edges()));
+  std::vector<int> identity(nv);
+  for (int v = 0; v < nv; ++v) identity[v] = v;
+  const auto li = check_layer_intersections(primal, dual, identity, struts);
+  EXPECT_EQ(li.face_pairs, 0) << shape << (li.examples.empty() ? "" : li.examples[0]);
+  EXPECT_EQ(li.strut_hits, 0) << shape << (li.examples.empty() ? "" : li.examples[0]);
+  // nodes.csv names the boundary nodes; a corner node is within 3 H of its vertex.
+  std::ifstream ncsv(out / "nodes.csv");
+  std::string line;
+  int corners = 0, edge_nodes = 0, lines = 0;
+  while (std::getline(ncsv, line)) {
+    ++lines;
+    int id = 0, v = 0;
+    if (std::sscanf(line.c_str(), "%d,dual,corner of vertex %d,", &id, &v) == 2) {
+      ++corners;
+      const Vec3 q = dual.points[id - nv];
+      const Vec3 p = to_eigen(primal.point(primal.vertex_handle(v)));
+      EXPECT_LT((q - p).norm(), 3 * offset) << line;
+    } else if (line.find(",dual,boundary edge ") != std::string::npos) {
+      ++edge_nodes;
+    }
+  }
+  EXPECT_EQ(lines, 1 + nv + static_cast<int>(dual.points.size()));
+  EXPECT_EQ(corners, static_cast<int>(bv));
+  EXPECT_EQ(edge_nodes, static_cast<int>(be));
+}
+}  // namespace
+
+TEST(SpaceFrameCli, ClosedBoundaryHemisphereFromFiles) {
+  check_closed_frame_from_files("hemisphere", 5, 0.08);
+}
+
+TEST(SpaceFrameCli, ClosedBoundaryShellRoofFromFiles) {
+  check_closed_frame_from_files("shell-roof", 10, 0.06);
+}
+
+// --boundary open writes the dissertation's layer: interior faces, one node per triangle.
+TEST(SpaceFrameCli, OpenBoundaryOption) {
+  facet::test::TempDir dir;
+  write_mesh(dir / "hemi.obj", generate::hemisphere(4));
+  const auto out = dir / "frame";
+  const auto res = facet::test::run_cli("spaceframe '" + (dir / "hemi.obj").string() + "' -o '" +
+                                        out.string() + "' --offset 0.1 --boundary open --quiet");
+  ASSERT_EQ(res.exit_code, 0) << res.output;
+  const PolygonSoup dual = read_polygon_soup(out / "dual.obj");
+  const PolyMesh primal = read_mesh(out / "primal.obj");
+  const auto [be, bv] = boundary_counts(primal);
+  EXPECT_EQ(dual.points.size(), primal.n_faces());
+  EXPECT_EQ(dual.faces.size(), primal.n_vertices() - bv);
+  (void)be;
 }
 
 TEST(SpaceFrameCli, ExitCodes) {
@@ -350,7 +614,7 @@ TEST(SpaceFrameCli, ExitCodes) {
   for (auto& f : soup.faces) std::reverse(f.begin(), f.end());
   write_polygon_soup(dir / "bowl.obj", soup);
   res = facet::test::run_cli("spaceframe '" + (dir / "bowl.obj").string() + "' -o '" +
-                             (dir / "c").string() + "' --offset 1.5 --quiet");
+                             (dir / "c").string() + "' --offset 1.5 --boundary open --quiet");
   EXPECT_EQ(res.exit_code, 1) << res.output;
   EXPECT_NE(res.output.find("too large for the design there"), std::string::npos) << res.output;
   std::ifstream rep(dir / "c" / "report.json");

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <set>
 #include <tuple>
@@ -39,16 +40,32 @@ struct Geometry {
   std::vector<Vec3> vn;                  ///< area-weighted vertex normals
   struct Edge {
     int id, a, b, left, right;           ///< a -> b is a halfedge of `left`
+    bool boundary;                       ///< `right` is the boundary edge node (a node id >= nf)
   };
-  std::vector<Edge> edges;               ///< interior edges
+  /// Interior edges, then (BoundaryMode::Closed) the boundary edges, `right` = their edge node.
+  std::vector<Edge> edges;
   std::vector<std::vector<int>> ring;    ///< primal 1-rings
-  std::vector<std::vector<int>> dual_faces;  ///< per interior vertex: its triangles (CCW)
-  std::vector<int> dual_face_vertex;
-  int boundary_vertices = 0;
+  DualLayout layout;                     ///< node ids, dual faces, struts
+  std::vector<std::vector<int>> dual_faces;  ///< = layout.faces
+  std::vector<int> dual_face_vertex;         ///< = layout.face_vertex
+  int extra = 0;                         ///< boundary edge and corner nodes (ids nf .. nf+extra-1)
+  int boundary_vertices = 0, interior_vertices = 0;
   double mean_edge = 1;                  ///< mean edge length (unit frame)
+  /// Engine point of node id j when the triangle nodes use `cls` (npts points): extra nodes
+  /// follow the triangle classes and are never merged.
+  int point_of(const std::vector<int>& cls, int npts, int j) const {
+    return j < nf ? cls[j] : npts + (j - nf);
+  }
+  /// The planes (primal vertices) node id j lies on.
+  std::vector<int> planes_of(int j) const {
+    if (j < nf) return {tri[j][0], tri[j][1], tri[j][2]};
+    if (j < nf + static_cast<int>(layout.edge_nodes.size()))
+      return {layout.edge_nodes[j - nf][0], layout.edge_nodes[j - nf][1]};
+    return {layout.corner_nodes[j - layout.corner_id(0)]};
+  }
 };
 
-Geometry build_geometry(const PolyMesh& mesh, const Normalization& norm) {
+Geometry build_geometry(const PolyMesh& mesh, const Normalization& norm, BoundaryMode mode) {
   Geometry g;
   g.nv = static_cast<int>(mesh.n_vertices());
   g.nf = static_cast<int>(mesh.n_faces());
@@ -73,8 +90,15 @@ Geometry build_geometry(const PolyMesh& mesh, const Normalization& norm) {
     const auto h = mesh.halfedge_handle(e, 0);
     g.edges.push_back({e.idx(), mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx(),
                        mesh.face_handle(h).idx(),
-                       mesh.face_handle(mesh.opposite_halfedge_handle(h)).idx()});
+                       mesh.face_handle(mesh.opposite_halfedge_handle(h)).idx(), false});
   }
+  g.layout = dual_layout(mesh, mode);
+  for (std::size_t k = 0; k < g.layout.edge_nodes.size(); ++k) {
+    const auto& [a, b, t] = g.layout.edge_nodes[k];
+    const auto h = mesh.find_halfedge(mesh.vertex_handle(a), mesh.vertex_handle(b));
+    g.edges.push_back({mesh.edge_handle(h).idx(), a, b, t, g.nf + static_cast<int>(k), true});
+  }
+  g.extra = g.layout.nodes() - g.nf;
   double sum = 0;
   int ne = 0;
   for (auto e : mesh.edges()) {
@@ -86,15 +110,11 @@ Geometry build_geometry(const PolyMesh& mesh, const Normalization& norm) {
   g.ring.resize(g.nv);
   for (auto v : mesh.vertices()) {
     for (auto w : mesh.vv_range(v)) g.ring[v.idx()].push_back(w.idx());
-    if (mesh.is_boundary(v)) {
-      ++g.boundary_vertices;
-      continue;
-    }
-    std::vector<int> cyc;
-    for (auto h : mesh.voh_ccw_range(v)) cyc.push_back(mesh.face_handle(h).idx());
-    g.dual_faces.push_back(std::move(cyc));
-    g.dual_face_vertex.push_back(v.idx());
+    if (mesh.is_boundary(v)) ++g.boundary_vertices;
+    else ++g.interior_vertices;
   }
+  g.dual_faces = g.layout.faces;
+  g.dual_face_vertex = g.layout.face_vertex;
   return g;
 }
 
@@ -107,17 +127,19 @@ struct Assembled {
   std::shared_ptr<PlaneSideConstraints> separation;     ///< outer-loop rows (may be null)
   std::shared_ptr<VertexIntersectionConstraints> front;  ///< outer-loop rows (may be null)
   std::vector<int> edge_ids;                ///< input edge index per edge row
+  /// Per vertex-family row: {node id, triangle whose plane the node is in front of}.
+  std::vector<std::array<int, 2>> vertex_rows;
   std::vector<std::string> block_names;
 };
 
 /// Separation rows added by the outer loop on the exact intersection test, in terms of
-/// triangles (so that they survive merging): a node or a primal vertex on one side of a dual
+/// node ids and triangles (so that they survive merging): a node or a primal vertex on one side of a dual
 /// plane, and a node inside the prism of its extruded triangle (Section 5.1 suggests these:
 /// "to enforce dual vertices to remain within the prisms of their extruded base triangles").
 struct Separation {
   struct Side {
     int plane = 0;      ///< primal vertex k (its dual plane)
-    int node = -1;      ///< triangle j (its dual node), or -1 for the primal vertex `vertex`
+    int node = -1;      ///< node id j (dual_layout()), or -1 for the primal vertex `vertex`
     int vertex = -1;
     double sign = -1;
     bool operator<(const Side& o) const {
@@ -129,45 +151,62 @@ struct Separation {
   std::size_t rows() const { return side.size() + 3 * prism.size(); }
 };
 
-/// `cls[j]`: point index of triangle j's node (0 .. npts-1). `start`: previous solution of a
-/// problem with the same planes and `prev_cls` points, or null.
+/// `cls[j]`: point index of triangle j's node (0 .. npts-1); the g.extra boundary nodes follow
+/// as points npts .. npts+extra-1. `start`: previous solution of a problem with the same planes
+/// and `prev_cls` triangle classes, or null.
 Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
                    const SpaceFrameOptions& o, double H, double clearance,
                    const std::vector<double>* start, const std::vector<int>* prev_cls,
                    const std::vector<char>* edge_mask = nullptr, const Separation* sep = nullptr) {
   Assembled a;
-  const Layout l{npts, g.nv, 0};
+  const int total = npts + g.extra;
+  const Layout l{total, g.nv, 0};
   Problem& prob = a.prob;
   prob.allocate(l);
-  // Preferred node positions: centroids offset by H along the triangle normal, averaged per class.
-  std::vector<Vec3> pref(npts, Vec3::Zero());
-  std::vector<int> count(npts, 0);
+  const int n_nodes = g.nf + g.extra;
+  auto pt = [&](int j) { return g.point_of(cls, npts, j); };
+  // Preferred node positions: centroids offset by H along the triangle normal (averaged per
+  // class); boundary edge nodes: edge midpoint + H x edge normal (the mean of the two vertex
+  // normals); corner nodes: vertex + H x vertex normal.
+  std::vector<Vec3> pref(total, Vec3::Zero());
+  std::vector<int> count(total, 0);
   std::set<std::pair<int, int>> inc_set;
-  for (int j = 0; j < g.nf; ++j) {
-    pref[cls[j]] += g.c[j] + H * g.m[j];
-    ++count[cls[j]];
-    for (int i : g.tri[j]) inc_set.insert({i, cls[j]});
+  for (int j = 0; j < n_nodes; ++j) {
+    Vec3 q;
+    if (j < g.nf) {
+      q = g.c[j] + H * g.m[j];
+    } else if (j < g.layout.corner_id(0)) {
+      const auto& e = g.layout.edge_nodes[j - g.nf];
+      q = 0.5 * (g.p[e[0]] + g.p[e[1]]) + H * (g.vn[e[0]] + g.vn[e[1]]).normalized();
+    } else {
+      const int v = g.layout.corner_nodes[j - g.layout.corner_id(0)];
+      q = g.p[v] + H * g.vn[v];
+    }
+    pref[pt(j)] += q;
+    ++count[pt(j)];
+    for (int i : g.planes_of(j)) inc_set.insert({i, pt(j)});
   }
-  for (int k = 0; k < npts; ++k) pref[k] /= std::max(1, count[k]);
+  for (int k = 0; k < total; ++k) pref[k] /= std::max(1, count[k]);
   std::vector<Incidence> inc;
   for (const auto& [i, k] : inc_set) inc.push_back({i, k});
-  std::vector<std::array<double, 3>> anchors(g.nv), normals(g.nv), pref_arr(npts);
+  std::vector<std::array<double, 3>> anchors(g.nv), normals(g.nv), pref_arr(total);
   for (int i = 0; i < g.nv; ++i) anchors[i] = arr(g.p[i]), normals[i] = arr(g.vn[i]);
-  for (int k = 0; k < npts; ++k) pref_arr[k] = arr(pref[k]);
+  for (int k = 0; k < total; ++k) pref_arr[k] = arr(pref[k]);
 
   if (start) {
-    const Layout pl{static_cast<int>(*std::max_element(prev_cls->begin(), prev_cls->end())) + 1,
-                    g.nv, 0};
-    std::vector<Vec3> acc(npts, Vec3::Zero());
-    for (int j = 0; j < g.nf; ++j) acc[cls[j]] += vec(start->data() + pl.point((*prev_cls)[j]));
-    for (int k = 0; k < npts; ++k)
+    const int prev_npts = *std::max_element(prev_cls->begin(), prev_cls->end()) + 1;
+    const Layout pl{prev_npts + g.extra, g.nv, 0};
+    std::vector<Vec3> acc(total, Vec3::Zero());
+    for (int j = 0; j < n_nodes; ++j)
+      acc[pt(j)] += vec(start->data() + pl.point(g.point_of(*prev_cls, prev_npts, j)));
+    for (int k = 0; k < total; ++k)
       for (int d = 0; d < 3; ++d) prob.start[l.point(k) + d] = acc[k][d] / std::max(1, count[k]);
     for (int i = 0; i < g.nv; ++i) {
       for (int d = 0; d < 3; ++d) prob.start[l.normal(i) + d] = (*start)[pl.normal(i) + d];
       prob.start[l.offset(i)] = (*start)[pl.offset(i)];
     }
   } else {
-    for (int k = 0; k < npts; ++k)
+    for (int k = 0; k < total; ++k)
       for (int d = 0; d < 3; ++d) prob.start[l.point(k) + d] = pref[k][d];
     for (int i = 0; i < g.nv; ++i) {
       for (int d = 0; d < 3; ++d) prob.start[l.normal(i) + d] = g.vn[i][d];
@@ -178,8 +217,22 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
   prob.add_constraint(std::make_shared<IntersectionConstraints>(l, std::move(inc), anchors));
   prob.add_constraint(std::make_shared<UnitNormalConstraints>(l));
   if (o.vertex_constraints) {
+    // Each node in front of the plane of its triangle; a boundary edge node in front of its
+    // edge's triangle; a corner node in front of the triangles of its two boundary edges (so
+    // that the border dual edges corner - edge node, convex combinations, are in front too).
     std::vector<VertexIntersectionConstraints::Row> rows;
-    for (int j = 0; j < g.nf; ++j) rows.push_back({cls[j], arr(g.m[j]), arr(g.p[g.tri[j][0]])});
+    auto row = [&](int j, int t) {
+      rows.push_back({pt(j), arr(g.m[t]), arr(g.p[g.tri[t][0]])});
+      a.vertex_rows.push_back({j, t});
+    };
+    for (int j = 0; j < g.nf; ++j) row(j, j);
+    for (std::size_t k = 0; k < g.layout.edge_nodes.size(); ++k)
+      row(g.nf + static_cast<int>(k), g.layout.edge_nodes[k][2]);
+    for (std::size_t k = 0; k < g.layout.corner_nodes.size(); ++k) {
+      const auto& ts = g.layout.corner_triangles[k];
+      row(g.layout.corner_id(static_cast<int>(k)), ts[0]);
+      if (ts[1] != ts[0]) row(g.layout.corner_id(static_cast<int>(k)), ts[1]);
+    }
     a.vertex = std::make_shared<VertexIntersectionConstraints>(l, std::move(rows), clearance);
     prob.add_constraint(a.vertex);
   }
@@ -190,13 +243,15 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
     prob.add_constraint(a.face);
   }
   if (o.edge_constraints) {
+    // Interior edges, and boundary edges with the edge node as the "right" node (where the
+    // missing triangle would be).
     std::vector<EdgeIntersectionConstraints::Row> rows;
     for (std::size_t k = 0; k < g.edges.size(); ++k) {
       const auto& e = g.edges[k];
       if (edge_mask && !(*edge_mask)[k]) continue;
-      if (cls[e.left] == cls[e.right]) continue;  // merged: the dual edge has length 0
+      if (pt(e.left) == pt(e.right)) continue;  // merged: the dual edge has length 0
       const double len = (g.p[e.b] - g.p[e.a]).norm();
-      rows.push_back({cls[e.right], cls[e.left], arr(g.p[e.a]), arr(g.p[e.b]),
+      rows.push_back({pt(e.right), pt(e.left), arr(g.p[e.a]), arr(g.p[e.b]),
                       1.0 / (len * g.mean_edge * g.mean_edge)});
       a.edge_ids.push_back(e.id);
     }
@@ -208,7 +263,7 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
     const double margin = o.separation_margin * H;
     std::vector<PlaneSideConstraints::Row> side;
     for (const auto& r : sep->side)
-      side.push_back({r.plane, r.node >= 0 ? cls[r.node] : -1,
+      side.push_back({r.plane, r.node >= 0 ? pt(r.node) : -1,
                       r.node >= 0 ? std::array<double, 3>{0, 0, 0} : arr(g.p[r.vertex]),
                       arr(g.p[r.plane]), r.sign});
     a.separation = std::make_shared<PlaneSideConstraints>(l, std::move(side), margin);
@@ -231,12 +286,17 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
   if (o.w_norm != 0) prob.add_term(std::make_shared<NormalTerm>(l, normals), o.w_norm);
   if (o.w_off != 0) prob.add_term(std::make_shared<OffsetTerm>(l, std::vector<double>(g.nv, H)), o.w_off);
   if (o.w_fair != 0) {
+    // Dual edges: across every primal edge (incl. boundary edge node - its triangle's node) and,
+    // closed, the border edges corner node - boundary edge node.
     std::set<std::pair<int, int>> de;
-    for (const auto& e : g.edges) {
-      const int u = cls[e.left], w = cls[e.right];
+    auto add = [&](int u, int w) {
       if (u != w) de.insert({std::min(u, w), std::max(u, w)});
-    }
-    std::vector<std::vector<int>> nb(npts);
+    };
+    for (const auto& e : g.edges) add(pt(e.left), pt(e.right));
+    for (std::size_t k = 0; k < g.layout.corner_nodes.size(); ++k)
+      for (int en : g.layout.corner_edge_nodes[k])
+        add(pt(g.layout.corner_id(static_cast<int>(k))), pt(en));
+    std::vector<std::vector<int>> nb(total);
     for (const auto& [u, w] : de) nb[u].push_back(w), nb[w].push_back(u);
     prob.add_term(make_fairness_term(l, nb), o.w_fair);
   }
@@ -279,9 +339,13 @@ std::vector<InequalityMinimum> solver_minima(const Assembled& a, const Geometry&
     out.push_back(m);
     return &out.back();
   };
-  family(a.vertex.get(), "vertex_intersection", 1.0, scale, [&](int r) {
-    return "triangle " + std::to_string(r) + " at " + fmt_point(norm.from_unit(g.c[r]));
+  InequalityMinimum* vm = family(a.vertex.get(), "vertex_intersection", 1.0, scale, [&](int r) {
+    const auto [j, t] = a.vertex_rows[r];
+    if (j == t) return "triangle " + std::to_string(t) + " at " + fmt_point(norm.from_unit(g.c[t]));
+    return "boundary node " + std::to_string(j) + " in front of triangle " + std::to_string(t) +
+           " at " + fmt_point(norm.from_unit(g.c[t]));
   });
+  if (vm && vm->argmin >= 0) vm->argmin = a.vertex_rows[vm->argmin][1];  // row -> triangle
   family(a.face.get(), "face_intersection", 1.0, scale, [&](int r) {
     return "vertex " + std::to_string(r) + " at " + fmt_point(norm.from_unit(g.p[r]));
   });
@@ -323,8 +387,10 @@ std::string worst_row(const Assembled& a, const Geometry& g, const std::vector<d
         where = "dual node " + std::to_string(w.point) + " outside the prism of its triangle near " +
                 fmt_point(norm.from_unit(vec(w.corner.data()))) + " (separation)" + buf;
       } else if (name == "vertex_intersection") {
-        where = "dual node of triangle " + std::to_string(r) + " behind its triangle at " +
-                fmt_point(norm.from_unit(g.c[r])) + buf;
+        const auto [j, t] = a.vertex_rows[r];
+        where = (j == t ? "dual node of triangle " + std::to_string(t)
+                        : "boundary dual node " + std::to_string(j)) +
+                " behind triangle " + std::to_string(t) + " at " + fmt_point(norm.from_unit(g.c[t])) + buf;
       } else if (name == "face_intersection") {
         where = "plane of vertex " + std::to_string(r) + " behind its vertex at " +
                 fmt_point(norm.from_unit(g.p[r])) + buf;
@@ -351,6 +417,11 @@ int find(std::vector<int>& parent, int k) {
   return k;
 }
 
+
+/// Ipopt's optimum, or an iterate where it stopped without its optimality certificate (e.g. a
+/// failed restoration phase close to the optimum) that satisfies every constraint: still a
+/// valid frame, the verification decides, and the report keeps Ipopt's status.
+bool usable(const SolveResult& sr, double tol) { return sr.success || sr.max_violation <= tol; }
 
 /// Solves with the edge inequalities added lazily (an active-set outer loop): first without
 /// them, then with the rows that are violated or nearly active at the last solution, until the
@@ -388,13 +459,17 @@ Solved solve_lazily(const Geometry& g, const std::vector<int>& cls, int npts,
     out.sr.iterations = it, out.sr.seconds_total = t, out.sr.seconds_function = tf;
     out.sr.seconds_optimizer = t - tf;
     if (!o.edge_constraints || !o.edge_active_set) break;
+    // A failed solve (e.g. an infeasible offset) gets no more rows: its iterate says nothing
+    // about the active set, and another round would only repeat the failure.
+    if (!usable(out.sr, std::max(so.constraint_tolerance, 1e-13))) break;
     const Layout& l = a.prob.layout;
     int added = 0;
     for (std::size_t k = 0; k < g.edges.size(); ++k) {
       const auto& e = g.edges[k];
-      if (mask[k] || cls[e.left] == cls[e.right]) continue;
-      const double* pr = out.sr.x.data() + l.point(cls[e.right]);
-      const double* pl = out.sr.x.data() + l.point(cls[e.left]);
+      const int pr_id = g.point_of(cls, npts, e.right), pl_id = g.point_of(cls, npts, e.left);
+      if (mask[k] || pr_id == pl_id) continue;
+      const double* pr = out.sr.x.data() + l.point(pr_id);
+      const double* pl = out.sr.x.data() + l.point(pl_id);
       const double len = (g.p[e.b] - g.p[e.a]).norm();
       const double v = edge_intersection_value(arr(g.p[e.a]), arr(g.p[e.b]), {pr[0], pr[1], pr[2]},
                                                {pl[0], pl[1], pl[2]}) /
@@ -414,10 +489,6 @@ Solved solve_lazily(const Geometry& g, const std::vector<int>& cls, int npts,
   return out;
 }
 
-/// Ipopt's optimum, or an iterate where it stopped without its optimality certificate (e.g. a
-/// failed restoration phase close to the optimum) that satisfies every constraint: still a
-/// valid frame, the verification decides, and the report keeps Ipopt's status.
-bool usable(const SolveResult& sr, double tol) { return sr.success || sr.max_violation <= tol; }
 
 /// Moves every node onto its optimized planes exactly (least-norm correction x + N^+ (b - N x),
 /// the TPI point for three planes in general position). The solver leaves a residual at its
@@ -425,8 +496,9 @@ bool usable(const SolveResult& sr, double tol) { return sr.success || sr.max_vio
 /// largest move (unit frame).
 double polish(const Geometry& g, const std::vector<int>& cls, const Layout& l, std::vector<double>& x) {
   std::vector<std::vector<int>> planes_of(l.points);
-  for (int j = 0; j < g.nf; ++j)
-    for (int i : g.tri[j]) planes_of[cls[j]].push_back(i);
+  const int npts = l.points - g.extra;
+  for (int j = 0; j < g.nf + g.extra; ++j)
+    for (int i : g.planes_of(j)) planes_of[g.point_of(cls, npts, j)].push_back(i);
   double moved = 0;
   for (int k = 0; k < l.points; ++k) {
     auto& pl = planes_of[k];
@@ -449,11 +521,13 @@ double polish(const Geometry& g, const std::vector<int>& cls, const Layout& l, s
   return moved;
 }
 
-/// The dual layer in input units: point j = node of triangle j, faces of the interior vertices.
+/// The dual layer in input units: point j = node id j (dual_layout()), its faces.
 PolygonSoup dual_layer(const Geometry& g, const std::vector<int>& cls, const Layout& l,
                        const std::vector<double>& x, const Normalization& norm) {
   PolygonSoup d;
-  for (int j = 0; j < g.nf; ++j) d.points.push_back(norm.from_unit(vec(x.data() + l.point(cls[j]))));
+  const int npts = l.points - g.extra;
+  for (int j = 0; j < g.nf + g.extra; ++j)
+    d.points.push_back(norm.from_unit(vec(x.data() + l.point(g.point_of(cls, npts, j)))));
   d.faces = g.dual_faces;
   return d;
 }
@@ -479,9 +553,9 @@ std::size_t add_separation(const Geometry& g, const Layout& l, const std::vector
     } else if (p.kind == LayerIntersections::Pair::DualFacePrimalTriangle) {
       const int k = g.dual_face_vertex[p.a];
       for (int c : g.tri[p.b]) sep.side.insert({k, -1, c, -1.0});
-    } else {
+    } else if (struts[p.a][1] < g.nf) {
       sep.prism.insert(struts[p.a][1]);
-    }
+    }  // a boundary node's strut through a primal triangle: no row (the loop stops and says so)
   }
   (void)cls;
   return sep.rows() - before;
@@ -548,6 +622,83 @@ Separated solve_separated(const PolyMesh& mesh, const Geometry& g, const std::ve
 
 }  // namespace
 
+DualLayout dual_layout(const PolyMesh& mesh, BoundaryMode mode) {
+  DualLayout d;
+  d.mode = mode;
+  d.triangles = static_cast<int>(mesh.n_faces());
+  std::vector<std::array<int, 3>> tri;
+  for (auto f : mesh.faces()) {
+    const std::vector<int> ids = face_vertex_ids(mesh, f);
+    if (ids.size() != 3)
+      throw InputError("spaceframe: the primal layer must be a triangle mesh (face " +
+                       std::to_string(f.idx()) + " has " + std::to_string(ids.size()) + " corners)");
+    tri.push_back({ids[0], ids[1], ids[2]});
+  }
+  for (auto v : mesh.vertices()) d.boundary_vertices += mesh.is_boundary(v) ? 1 : 0;
+  // Boundary edge nodes, in the order of the triangles and their edges; keyed by the directed
+  // edge a -> b of its triangle.
+  std::map<std::pair<int, int>, int> edge_node;
+  if (mode == BoundaryMode::Closed) {
+    for (int j = 0; j < d.triangles; ++j)
+      for (int k = 0; k < 3; ++k) {
+        const int a = tri[j][k], b = tri[j][(k + 1) % 3];
+        const auto h = mesh.find_halfedge(mesh.vertex_handle(a), mesh.vertex_handle(b));
+        if (!mesh.is_boundary(mesh.edge_handle(h))) continue;
+        edge_node[{a, b}] = d.triangles + static_cast<int>(d.edge_nodes.size());
+        d.edge_nodes.push_back({a, b, j});
+      }
+  }
+  const int first_corner = d.triangles + static_cast<int>(d.edge_nodes.size());
+  for (auto v : mesh.vertices()) {
+    std::vector<int> cyc;
+    if (!mesh.is_boundary(v)) {
+      for (auto h : mesh.voh_ccw_range(v)) cyc.push_back(mesh.face_handle(h).idx());
+    } else if (mode == BoundaryMode::Closed) {
+      // As `facet dualize` (dualize.cpp): counter-clockwise from the edge after the hole,
+      // [e(leaving), faces..., e(entering), corner].
+      const auto h0 = mesh.halfedge_handle(v);
+      if (!mesh.is_boundary(h0))
+        throw TopologyError("spaceframe: boundary vertex " + std::to_string(v.idx()) +
+                            " has no boundary outgoing halfedge");
+      auto h = mesh.ccw_rotated_halfedge_handle(h0);
+      const int leaving = edge_node.at({v.idx(), mesh.to_vertex_handle(h).idx()});
+      const int t_leaving = mesh.face_handle(h).idx();
+      cyc.push_back(leaving);
+      int t_entering = t_leaving;
+      while (h != h0) {
+        if (!mesh.face_handle(h).is_valid())
+          throw TopologyError("spaceframe: vertex " + std::to_string(v.idx()) +
+                              " is non-manifold (several boundary gaps); use --boundary open");
+        t_entering = mesh.face_handle(h).idx();
+        cyc.push_back(t_entering);
+        h = mesh.ccw_rotated_halfedge_handle(h);
+      }
+      const int entering = edge_node.at({mesh.to_vertex_handle(h0).idx(), v.idx()});
+      cyc.push_back(entering);
+      const int corner = first_corner + static_cast<int>(d.corner_nodes.size());
+      cyc.push_back(corner);
+      d.corner_nodes.push_back(v.idx());
+      d.corner_triangles.push_back({t_leaving, t_entering});
+      d.corner_edge_nodes.push_back({leaving, entering});
+    } else {
+      continue;
+    }
+    d.faces.push_back(std::move(cyc));
+    d.face_vertex.push_back(v.idx());
+  }
+  for (int j = 0; j < d.triangles; ++j)
+    for (int i : tri[j]) d.struts.push_back({i, j});
+  for (std::size_t k = 0; k < d.edge_nodes.size(); ++k) {
+    const int id = d.triangles + static_cast<int>(k);
+    d.struts.push_back({d.edge_nodes[k][0], id});
+    d.struts.push_back({d.edge_nodes[k][1], id});
+  }
+  for (std::size_t k = 0; k < d.corner_nodes.size(); ++k)
+    d.struts.push_back({d.corner_nodes[k], first_corner + static_cast<int>(k)});
+  std::sort(d.struts.begin(), d.struts.end());
+  return d;
+}
+
 SpaceFrameResult spaceframe(const PolyMesh& mesh, const SpaceFrameOptions& o, Progress& progress) {
   Stopwatch setup_clock;
   if (mesh.n_faces() == 0) throw InputError("spaceframe: the mesh has no faces");
@@ -562,10 +713,12 @@ SpaceFrameResult spaceframe(const PolyMesh& mesh, const SpaceFrameOptions& o, Pr
   const Normalization norm = Normalization::of(mesh);
   const double s = norm.scale;
   res.normalization_scale = s;
-  const Geometry g = build_geometry(mesh, norm);
+  const Geometry g = build_geometry(mesh, norm, o.boundary);
   if (g.dual_faces.empty())
     throw InputError("spaceframe: the mesh has no interior vertex, so the dual layer has no face");
   res.boundary_vertices = g.boundary_vertices;
+  res.boundary_edge_nodes = static_cast<int>(g.layout.edge_nodes.size());
+  res.corner_nodes = static_cast<int>(g.layout.corner_nodes.size());
   res.dual_face_vertex = g.dual_face_vertex;
   const double H = o.offset / s;
   const double tol = std::max(o.solver.constraint_tolerance, 1e-13);
@@ -576,10 +729,7 @@ SpaceFrameResult spaceframe(const PolyMesh& mesh, const SpaceFrameOptions& o, Pr
   res.seconds_setup = setup_clock.seconds();
   progress("optimize", 0, "dual layer: " + std::to_string(g.nf) + " nodes, " +
                               std::to_string(g.nv) + " planes");
-  std::vector<std::array<int, 2>> struts;
-  for (int j = 0; j < g.nf; ++j)
-    for (int i : g.tri[j]) struts.push_back({i, j});
-  std::sort(struts.begin(), struts.end());
+  const std::vector<std::array<int, 2>>& struts = g.layout.struts;
   std::vector<char> mask(g.edges.size(), o.edge_active_set ? 0 : 1);
   Separation sep;
   Separated first = solve_separated(mesh, g, cls, g.nf, o, H, o.clearance / s, nullptr, nullptr, so,
@@ -612,18 +762,21 @@ SpaceFrameResult spaceframe(const PolyMesh& mesh, const SpaceFrameOptions& o, Pr
   const Layout l0 = a.prob.layout;
   if (solved) {
     for (const auto& e : g.edges) {
+      if (e.boundary) continue;  // boundary edge nodes are not merged
       const Vec3 pa = vec(x.data() + l0.point(e.left)), pb = vec(x.data() + l0.point(e.right));
       const double d = (pa - pb).norm() * s;
       if (d < res.close_distance_used)
         res.close_pairs.push_back({e.left, e.right, d, arr(norm.from_unit(0.5 * (pa + pb)))});
     }
   }
-  res.node_class = cls;
+  res.node_class.resize(g.nf + g.extra);
+  std::iota(res.node_class.begin(), res.node_class.end(), 0);
   if (solved && o.merge_distance > 0) {
     std::vector<int> parent(g.nf);
     std::iota(parent.begin(), parent.end(), 0);
     bool any = false;
     for (const auto& e : g.edges) {
+      if (e.boundary) continue;
       const double d =
           (vec(x.data() + l0.point(e.left)) - vec(x.data() + l0.point(e.right))).norm() * s;
       if (d < o.merge_distance) {
@@ -653,7 +806,7 @@ SpaceFrameResult spaceframe(const PolyMesh& mesh, const SpaceFrameOptions& o, Pr
       x = second.x;
       polish_move = second.polish_move;
       cls = new_cls;
-      res.node_class = rep;
+      std::copy(rep.begin(), rep.end(), res.node_class.begin());
       a = std::move(second.solved.full);
     }
   }
@@ -734,9 +887,16 @@ std::vector<InequalityMinimum> evaluate_inequalities(const PolyMesh& primal,
   const double L = norm.scale;
   const int nv = static_cast<int>(primal.n_vertices());
   const int nf = static_cast<int>(primal.n_faces());
-  if (static_cast<int>(x.size()) != nf)
-    throw InputError("space frame check: the dual layer has " + std::to_string(x.size()) +
-                     " nodes, the primal layer " + std::to_string(nf) + " triangles");
+  DualLayout d;
+  d.triangles = nf;
+  if (static_cast<int>(x.size()) != nf) {
+    d = dual_layout(primal, BoundaryMode::Closed);
+    if (static_cast<int>(x.size()) != d.nodes())
+      throw InputError("space frame check: the dual layer has " + std::to_string(x.size()) +
+                       " nodes; the primal layer has " + std::to_string(nf) +
+                       " triangles (open layer) or needs " + std::to_string(d.nodes()) +
+                       " nodes (closed layer)");
+  }
   std::vector<Vec3> p(nv);
   for (auto v : primal.vertices()) p[v.idx()] = to_eigen(primal.point(v));
   const std::vector<Vec3> vn = detail::vertex_normals(primal);
@@ -750,12 +910,33 @@ std::vector<InequalityMinimum> evaluate_inequalities(const PolyMesh& primal,
     if (v < m.min_value) m.min_value = v, m.argmin = id, m.where = where;
   };
   std::vector<std::vector<int>> nodes_of(nv);
+  std::vector<std::array<int, 3>> tri(nf);
+  std::vector<Vec3> tn(nf);
   for (auto f : primal.faces()) {
     const std::vector<int> ids = face_vertex_ids(primal, f);
-    const Vec3 n = (p[ids[1]] - p[ids[0]]).cross(p[ids[2]] - p[ids[0]]).normalized();
     const int j = f.idx();
-    take(out[0], n.dot(x[j] - p[ids[0]]), j, "triangle " + std::to_string(j));
+    tri[j] = {ids[0], ids[1], ids[2]};
+    tn[j] = (p[ids[1]] - p[ids[0]]).cross(p[ids[2]] - p[ids[0]]).normalized();
+    take(out[0], tn[j].dot(x[j] - p[ids[0]]), j, "triangle " + std::to_string(j));
     for (int i : ids) nodes_of[i].push_back(j);
+  }
+  // Closed layer: boundary edge nodes in front of their triangle, corner nodes in front of the
+  // triangles of their two boundary edges.
+  for (std::size_t k = 0; k < d.edge_nodes.size(); ++k) {
+    const auto& [a, b, t] = d.edge_nodes[k];
+    const int id = nf + static_cast<int>(k);
+    take(out[0], tn[t].dot(x[id] - p[tri[t][0]]), t,
+         "boundary edge node " + std::to_string(id) + " (edge " + std::to_string(a) + "-" +
+             std::to_string(b) + ") in front of triangle " + std::to_string(t));
+    nodes_of[a].push_back(id), nodes_of[b].push_back(id);
+  }
+  for (std::size_t k = 0; k < d.corner_nodes.size(); ++k) {
+    const int id = d.corner_id(static_cast<int>(k));
+    for (int t : d.corner_triangles[k])
+      take(out[0], tn[t].dot(x[id] - p[tri[t][0]]), t,
+           "corner node " + std::to_string(id) + " (vertex " + std::to_string(d.corner_nodes[k]) +
+               ") in front of triangle " + std::to_string(t));
+    nodes_of[d.corner_nodes[k]].push_back(id);
   }
   for (int i = 0; i < nv; ++i) {
     std::vector<Vec3> q;
@@ -782,6 +963,17 @@ std::vector<InequalityMinimum> evaluate_inequalities(const PolyMesh& primal,
     if (x[left] == x[right]) continue;  // merged nodes: no dual edge
     take(out[2], -edge_intersection_value(arr(p[a]), arr(p[b]), arr(x[right]), arr(x[left])),
          e.idx(), "edge " + std::to_string(e.idx()));
+  }
+  // Closed layer: the dual edge (edge node, triangle node) of each boundary edge, the edge node
+  // on the outer ("right") side.
+  for (std::size_t k = 0; k < d.edge_nodes.size(); ++k) {
+    const auto& [a, b, t] = d.edge_nodes[k];
+    const int id = nf + static_cast<int>(k);
+    const long eid =
+        primal.edge_handle(primal.find_halfedge(primal.vertex_handle(a), primal.vertex_handle(b))).idx();
+    take(out[2], -edge_intersection_value(arr(p[a]), arr(p[b]), arr(x[id]), arr(x[t])), eid,
+         "boundary edge " + std::to_string(a) + "-" + std::to_string(b) + " (node " +
+             std::to_string(id) + ")");
   }
   const double tol[3] = {tolerance * L, tolerance * L, tolerance * L * L * L};
   for (int k = 0; k < 3; ++k) {

@@ -155,7 +155,7 @@ LayerIntersections check_layer_intersections(const PolyMesh& primal, const Polyg
   }
   auto strut_name = [&](int k) {
     return "strut " + std::to_string(k) + " (primal vertex " + std::to_string(struts[k][0]) +
-           " to the node of triangle " + std::to_string(struts[k][1]) + ")";
+           " to dual node " + std::to_string(struts[k][1]) + ")";
   };
   auto dual_name = [&](int f) {
     return "dual face of vertex " + std::to_string(dual_face_vertex.at(f));

@@ -14,8 +14,11 @@
 // the layers are tested with CGAL's exact predicates and the intersecting pairs get separation
 // rows (PlaneSideConstraints, prism rows) before a re-solve (`separation_rounds`).
 //
-// Boundary vertices keep their planes (every node lies on three planes), but their dual faces
-// are open and are not output; the dual layer covers the interior vertices.
+// Boundary (default `BoundaryMode::Closed`): the dual face of every boundary vertex is closed
+// along the border as `facet dualize` does (docs/vtpi.md): one node per boundary edge on the
+// planes of its two ends, one corner node per boundary vertex on its own plane, so that the dual
+// layer has one planar face per primal vertex. `BoundaryMode::Open` is the dissertation's layer:
+// faces of the interior vertices only (see dual_layout()).
 #include <array>
 #include <string>
 #include <vector>
@@ -26,9 +29,52 @@
 
 namespace facet::vtpi {
 
+/// How the dual layer ends at the border of the design.
+enum class BoundaryMode {
+  Closed,  ///< one dual face per vertex: boundary edge nodes and corner nodes close the faces
+  Open,    ///< the dissertation's layer: dual faces of the interior vertices only
+};
+
+/// The combinatorics of the dual layer, from the primal triangle mesh alone (shared by the
+/// solver and the file-based verification). Node ids: 0..nf-1 the node of triangle j; Closed
+/// adds, after them, one node per boundary edge (in the order of the triangles, and within
+/// triangle j its edges (c0,c1), (c1,c2), (c2,c0)), then one corner node per boundary vertex (in
+/// increasing vertex order).
+struct DualLayout {
+  BoundaryMode mode = BoundaryMode::Closed;
+  int triangles = 0;
+  /// Per boundary edge node: {a, b, t}, a -> b a halfedge of triangle t (the node is on the
+  /// planes of a and b).
+  std::vector<std::array<int, 3>> edge_nodes;
+  /// Per corner node: its boundary vertex (the node is on that vertex's plane).
+  std::vector<int> corner_nodes;
+  /// Per corner node: the triangles of the two boundary edges at its vertex (may be equal).
+  std::vector<std::array<int, 2>> corner_triangles;
+  /// Per corner node: the edge node ids of the boundary edges leaving / entering its vertex.
+  std::vector<std::array<int, 2>> corner_edge_nodes;
+  /// Dual faces (node ids) and the primal vertex of each: every vertex (Closed, the boundary
+  /// vertex v as [node of the boundary edge leaving v, its triangles' nodes counter-clockwise,
+  /// node of the boundary edge entering v, corner node of v]) or the interior ones (Open).
+  std::vector<std::vector<int>> faces;
+  std::vector<int> face_vertex;
+  /// Struts (primal vertex, node id), sorted: every node of the dual face of vertex i is joined
+  /// to i (a triangle node to its 3 corners, a boundary edge node to both ends of its edge, a
+  /// corner node to its vertex).
+  std::vector<std::array<int, 2>> struts;
+  int boundary_vertices = 0;
+  int nodes() const {
+    return triangles + static_cast<int>(edge_nodes.size() + corner_nodes.size());
+  }
+  int corner_id(int k) const { return triangles + static_cast<int>(edge_nodes.size()) + k; }
+};
+/// Throws TopologyError for a non-manifold boundary vertex (several boundary gaps) in Closed mode.
+DualLayout dual_layout(const PolyMesh& primal, BoundaryMode mode);
+
 struct SpaceFrameOptions {
   /// Preferred layer offset H (input units, > 0), along the orientation of the input normals.
   double offset = 0;
+  /// Closed: dual faces of the boundary vertices too (boundary edge and corner nodes).
+  BoundaryMode boundary = BoundaryMode::Closed;
   /// Energy weights (the model is normalized to a unit bounding box).
   double w_pos = 1.0;
   double w_norm = 0.1;
@@ -84,16 +130,17 @@ struct ClosePair {
 struct SpaceFrameResult {
   bool success = false;
   std::string status;
-  /// Dual layer: point j = dual node of triangle j (input units); faces: the cycles of the
-  /// interior vertices, in input vertex order (`dual_face_vertex` gives the vertex).
+  /// Dual layer: point j = node j of dual_layout() (j < nf: the node of triangle j), input
+  /// units; faces as in dual_layout() (`dual_face_vertex` gives the primal vertex of each).
   PolygonSoup dual;
   std::vector<int> dual_face_vertex;
-  /// Struts (primal vertex, triangle), each primal vertex to the nodes of its triangles.
+  /// Struts (primal vertex, node id), as dual_layout().struts.
   std::vector<std::array<int, 2>> struts;
   /// Plane per primal vertex (input units): unit normal and offset h_i.
   std::vector<std::array<double, 3>> plane_normals;
   std::vector<double> plane_offsets;
-  /// Per triangle: the representative triangle of its merged node (itself if not merged).
+  /// Per node: the representative node of its merged node (itself if not merged; boundary
+  /// edge and corner nodes are never merged).
   std::vector<int> node_class;
   std::vector<ClosePair> close_pairs;  ///< of the first solve
   double close_distance_used = 0;
@@ -118,6 +165,7 @@ struct SpaceFrameResult {
   /// (max violation <= the constraint tolerance); accepted, and said so in the report.
   bool accepted_without_optimality = false;
   int boundary_vertices = 0;
+  int boundary_edge_nodes = 0, corner_nodes = 0;  ///< 0 with BoundaryMode::Open
 };
 
 /// Throws InputError for non-triangle input, offset <= 0 or a mesh with no interior vertex.
@@ -125,8 +173,13 @@ SpaceFrameResult spaceframe(const PolyMesh& primal, const SpaceFrameOptions& opt
                             Progress& progress);
 
 /// The three Section 5.1 families recomputed from plain coordinates (independent of the solver):
-/// `dual_points` has one node per triangle of `primal`; the face family uses the plane fitted
-/// to the nodes of each vertex with >= 3 distinct nodes, oriented by the vertex normal.
+/// `dual_points` has one node per triangle of `primal` (Open) or dual_layout(Closed).nodes()
+/// nodes (Closed; the mode is told by the count); the face family uses the plane fitted to the
+/// nodes of each vertex with >= 3 distinct nodes, oriented by the vertex normal. Closed adds the
+/// boundary rows (docs/spaceframe.md): each boundary edge node in front of the plane of its
+/// triangle, each corner node in front of the planes of the triangles of its two boundary edges
+/// (vertex family), and the edge inequality of each boundary edge with its edge node on the
+/// outer side (edge family).
 std::vector<InequalityMinimum> evaluate_inequalities(const PolyMesh& primal,
                                                      const std::vector<Vec3>& dual_points,
                                                      double tolerance);
