@@ -142,9 +142,16 @@ class Adapter : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool,
-                          Number*) override {
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U,
+                          Index m, bool init_lambda, Number* lambda) override {
     if (init_x) std::copy(p_.start.begin(), p_.start.end(), x);
+    // Warm start: the given multipliers, 0 where none is given (new rows, free variables).
+    auto fill = [](const std::vector<double>& from, Index count, Number* to) {
+      for (Index k = 0; k < count; ++k)
+        to[k] = k < static_cast<Index>(from.size()) ? from[k] : 0.0;
+    };
+    if (init_z) fill(o_.warm_z_lower, n, z_L), fill(o_.warm_z_upper, n, z_U);
+    if (init_lambda) fill(o_.warm_lambda, m, lambda);
     return true;
   }
 
@@ -210,11 +217,15 @@ class Adapter : public Ipopt::TNLP {
     return true;
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number obj,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L,
+                         const Number* z_U, Index m, const Number*, const Number* lambda,
+                         Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
     result.x.assign(x, x + n);
     result.objective = obj;
+    if (z_L) result.z_lower.assign(z_L, z_L + n);
+    if (z_U) result.z_upper.assign(z_U, z_U + n);
+    if (lambda) result.lambda.assign(lambda, lambda + m);
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr,
@@ -270,6 +281,7 @@ SolveResult solve_ipopt(const Problem& problem, const SolverOptions& options, Pr
   opt.SetNumericValue("acceptable_constr_viol_tol", options.constraint_tolerance);
   opt.SetIntegerValue("max_iter", options.max_iterations);
   opt.SetStringValue("mu_strategy", options.mu_strategy);
+  if (!options.warm_lambda.empty()) opt.SetStringValue("warm_start_init_point", "yes");
   for (const auto& [name, value] : options.ipopt_options) {
     double v = 0;
     bool ok = false;

@@ -123,6 +123,12 @@ struct SolverOptions {
   bool omit_constraint_hessians = false;
   /// Extra Ipopt options as name=value pairs (numbers are detected), for experiments.
   std::vector<std::pair<std::string, std::string>> ipopt_options;
+  /// Ipopt warm start (optional; empty: cold start, the default). Multipliers of a previous
+  /// solve, e.g. SolveResult::lambda mapped onto this problem's rows (new rows 0): one per
+  /// constraint row, and (optionally, empty: 0) one per variable for the lower / upper bound
+  /// multipliers. Non-empty `warm_lambda` sets Ipopt's warm_start_init_point=yes with the
+  /// primal point Problem::start, unless ipopt_options set it.
+  std::vector<double> warm_lambda, warm_z_lower, warm_z_upper;
 };
 
 struct SolveResult {
@@ -143,6 +149,8 @@ struct SolveResult {
   /// Why Newton did not run or did not finish when Ipopt produced the result ("" otherwise).
   std::string method_note;
   int newton_iterations = 0;       ///< of a failed Newton attempt before Ipopt (0 if none)
+  /// Ipopt's final multipliers (empty for the Newton path): constraint rows, variable bounds.
+  std::vector<double> lambda, z_lower, z_upper;
 };
 
 /// Solves `problem` by options.method. Auto: if the problem has a points-only form
