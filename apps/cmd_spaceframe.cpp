@@ -25,7 +25,7 @@ struct SpaceFrameCli {
   vtpi::SpaceFrameOptions o;
   std::vector<std::string> ipopt;
   std::string boundary = "closed";
-  bool no_vertex = false, no_face = false, no_edge = false, keep_partial = false, strict = false, all_edge_rows = false;
+  bool no_warm_start = false, no_vertex = false, no_face = false, no_edge = false, keep_partial = false, strict = false, all_edge_rows = false;
 };
 
 json minima_json(const std::vector<vtpi::InequalityMinimum>& v) {
@@ -65,6 +65,7 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
   o.face_constraints = !c.no_face;
   o.edge_constraints = !c.no_edge;
   o.edge_active_set = !c.all_edge_rows;
+  o.warm_start = !c.no_warm_start;
   o.boundary = c.boundary == "open" ? vtpi::BoundaryMode::Open : vtpi::BoundaryMode::Closed;
 
   Stopwatch clock;
@@ -98,6 +99,7 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
   opts["close_fraction"] = o.close_fraction;
   opts["merge_close"] = o.merge_distance;
   opts["separation_rounds"] = o.separation_rounds;
+  opts["warm_start"] = o.warm_start;
   opts["separation_margin"] = o.separation_margin;
   opts["planarity_tolerance"] = o.planarity_tolerance;
   opts["tolerance"] = o.solver.tolerance;
@@ -364,6 +366,9 @@ void register_spaceframe(CLI::App& app) {
                   "corner nodes (the layer reaches the border); open: interior vertices only "
                   "(the dissertation's layer)")
       ->capture_default_str()->check(CLI::IsMember({"closed", "open"}));
+  sub->add_flag("--no-warm-start", c->no_warm_start,
+                "Start each lazy edge round / separation re-solve afresh (default: warm start with "
+                "the last solution's point and multipliers)");
   sub->add_flag("--all-edge-rows", c->all_edge_rows,
                 "Give Ipopt every edge inequality from the start (default: added lazily)");
   sub->add_flag("--no-vertex-constraints", c->no_vertex, "Experiment: drop m_j^T(x_j - v_j) >= 0");

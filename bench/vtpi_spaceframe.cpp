@@ -4,6 +4,8 @@
 // faces, offset, Ipopt iterations (all solves), separation re-solves, process CPU time, solve
 // wall time and the status.
 // Usage: facet_bench_vtpi_spaceframe [DATA_DIR] [offset in mean edge lengths, default 0.4]
+//        [open] [cold] [NAME=VALUE ...]   (open: --boundary open; cold: no warm start of the
+//        re-solves; NAME=VALUE: extra Ipopt options)
 #include <cstdio>
 #include <ctime>
 #include <cstdlib>
@@ -18,8 +20,10 @@ using namespace facet;
 
 namespace {
 
+vtpi::SpaceFrameOptions g_options;
+
 void bench(const std::string& name, const PolyMesh& mesh, double rel_offset) {
-  vtpi::SpaceFrameOptions o;
+  vtpi::SpaceFrameOptions o = g_options;
   o.offset = rel_offset * mean_edge_length(mesh);
   Stopwatch clock;
   const std::clock_t cpu0 = std::clock();
@@ -44,6 +48,14 @@ void bench(const std::string& name, const PolyMesh& mesh, double rel_offset) {
 int main(int argc, char** argv) {
   const std::filesystem::path data = argc > 1 ? argv[1] : FACET_DEFAULT_DATA_DIR;
   const double rel = argc > 2 ? std::atof(argv[2]) : 0.4;
+  for (int k = 3; k < argc; ++k) {
+    const std::string a = argv[k];
+    const auto eq = a.find('=');
+    if (a == "open") g_options.boundary = vtpi::BoundaryMode::Open;
+    else if (a == "cold") g_options.warm_start = false;
+    else if (eq != std::string::npos)
+      g_options.solver.ipopt_options.push_back({a.substr(0, eq), a.substr(eq + 1)});
+  }
   bench("generated hemisphere(8)", generate::hemisphere(8), rel);
   bench("generated shell_roof(14)", generate::shell_roof(14), rel);
   for (const char* name : {"arch/dos_tri_dome.obj", "arch/rgs_Ruled.ply", "arch/rgs_Taut.ply",

@@ -16,6 +16,7 @@
 #include "facet/core/metrics.h"
 #include "facet/vtpi/interlayer.h"
 #include "facet/vtpi/spaceframe.h"
+#include "facet/vtpi/terms.h"
 #include "test_support.h"
 
 using namespace facet;
@@ -146,6 +147,55 @@ TEST(SpaceFrameDerivatives, Separation) {
   for (int d = 0; d < 3; ++d)
     v += x[kLayout.normal(w.plane) + d] * (x[kLayout.point(w.point) + d] - w.anchor[d]);
   EXPECT_NEAR(g[1], w.sign * v, 1e-14);
+}
+
+// The engine's warm start (used by the lazy edge rounds): it returns the multipliers, and a
+// re-solve from the solution with them takes fewer iterations than one from the same point
+// without them, and ends at the same point. One plane through one point, h >= 0.2 active.
+TEST(SpaceFrameWarmStart, EngineReturnsAndAcceptsMultipliers) {
+  const Layout l{1, 1, 0};
+  Problem p;
+  p.allocate(l);
+  p.add_constraint(std::make_shared<IntersectionConstraints>(
+      l, std::vector<Incidence>{{0, 0}}, std::vector<std::array<double, 3>>{{0, 0, 0}}));
+  p.add_constraint(std::make_shared<UnitNormalConstraints>(l));
+  p.add_constraint(std::make_shared<FaceIntersectionConstraints>(l, std::vector<int>{0}, 0.2));
+  p.add_term(make_position_term(l, {{0.1, 0.05, 0.1}}), 1.0);
+  p.add_term(std::make_shared<OffsetTerm>(l, std::vector<double>{0.0}), 1.0);
+  p.add_term(std::make_shared<NormalTerm>(l, std::vector<std::array<double, 3>>{{0, 0, 1}}), 0.1);
+  p.start = {0, 0, 0.5, 0, 0, 1, 0.5};
+  SolverOptions so;
+  so.method = SolverMethod::Ipopt;
+  const SolveResult cold = solve(p, so, Progress::none());
+  ASSERT_TRUE(cold.success) << cold.status;
+  ASSERT_EQ(cold.lambda.size(), 3u);
+  EXPECT_NEAR(cold.x[l.offset(0)], 0.2, 1e-7);   // the inequality is active
+  EXPECT_GT(std::abs(cold.lambda[2]), 1e-3);      // with a nonzero multiplier
+  Problem again = p;
+  again.start = cold.x;
+  const SolveResult from_point = solve(again, so, Progress::none());
+  SolverOptions warm = so;
+  warm.warm_lambda = cold.lambda;
+  warm.ipopt_options = {{"mu_init", "1e-9"}, {"warm_start_bound_push", "1e-9"},
+                        {"warm_start_slack_bound_push", "1e-9"}, {"warm_start_mult_bound_push", "1e-9"}};
+  const SolveResult w = solve(again, warm, Progress::none());
+  ASSERT_TRUE(w.success) << w.status;
+  EXPECT_LT(w.iterations, from_point.iterations) << "warm " << w.iterations << ", from the point " << from_point.iterations;
+  std::printf("[ warm start ] %d iterations, from the point alone %d\n", w.iterations, from_point.iterations);
+  for (std::size_t k = 0; k < w.x.size(); ++k) EXPECT_NEAR(w.x[k], cold.x[k], 1e-6) << k;
+}
+
+// Warm and cold re-solves give valid frames (the lazy rounds of the shell roof).
+TEST(SpaceFrameWarmStart, ColdOptionGivesValidFrameToo) {
+  const PolyMesh mesh = generate::shell_roof(8);
+  SpaceFrameOptions o;
+  o.offset = 0.06;
+  o.warm_start = false;
+  const auto r = spaceframe(mesh, o, Progress::none());
+  expect_valid_frame(mesh, r, "cold shell roof", false);
+  o.warm_start = true;
+  const auto w = spaceframe(mesh, o, Progress::none());
+  expect_valid_frame(mesh, w, "warm shell roof", false);
 }
 
 // Primal edge a -> b on z = 0 with the left triangle at y > 0 (counter-clockwise seen from +z):
@@ -378,6 +428,9 @@ TEST(SpaceFrame, SeparationLoopFailsCleanlyAndSaysWhere) {
   SpaceFrameOptions o;
   o.offset = 0.08;
   o.boundary = BoundaryMode::Open;
+  // The solver path of the loop's failure (the warm-started lazy rounds reach another local
+  // optimum of this roof, which the loop does separate).
+  o.warm_start = false;
   const auto r = spaceframe(mesh, o, Progress::none());
   EXPECT_FALSE(r.success);
   EXPECT_GT(r.separation_pairs_last, 0);

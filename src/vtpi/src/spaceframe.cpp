@@ -25,6 +25,12 @@ using detail::vec;
 
 namespace {
 
+// Warm start of the lazy edge rounds: a small barrier and small pushes off the bounds, so that
+// Ipopt stays near the last solution (pushes of 1e-3 or 1e-2 took BoonieChaotic from 275 to
+// 424-1887 iterations; docs/spaceframe.md).
+constexpr const char* kWarmMuInit = "1e-6";
+constexpr const char* kWarmPush = "1e-6";
+
 std::string fmt_point(const Vec3& p) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g)", p[0], p[1], p[2]);
@@ -129,6 +135,9 @@ struct Assembled {
   std::vector<int> edge_ids;                ///< input edge index per edge row
   /// Per vertex-family row: {node id, triangle whose plane the node is in front of}.
   std::vector<std::array<int, 2>> vertex_rows;
+  /// Per constraint row (in the problem's row order): {block, key, key}, the same for the same
+  /// row in another assembly with the same node classes (to carry multipliers over).
+  std::vector<std::array<long long, 3>> row_keys;
   std::vector<std::string> block_names;
 };
 
@@ -188,7 +197,8 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
   }
   for (int k = 0; k < total; ++k) pref[k] /= std::max(1, count[k]);
   std::vector<Incidence> inc;
-  for (const auto& [i, k] : inc_set) inc.push_back({i, k});
+  for (const auto& [i, k] : inc_set) inc.push_back({i, k}), a.row_keys.push_back({0, i, k});
+  for (int i = 0; i < g.nv; ++i) a.row_keys.push_back({1, i, 0});
   std::vector<std::array<double, 3>> anchors(g.nv), normals(g.nv), pref_arr(total);
   for (int i = 0; i < g.nv; ++i) anchors[i] = arr(g.p[i]), normals[i] = arr(g.vn[i]);
   for (int k = 0; k < total; ++k) pref_arr[k] = arr(pref[k]);
@@ -224,6 +234,7 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
     auto row = [&](int j, int t) {
       rows.push_back({pt(j), arr(g.m[t]), arr(g.p[g.tri[t][0]])});
       a.vertex_rows.push_back({j, t});
+      a.row_keys.push_back({2, j, t});
     };
     for (int j = 0; j < g.nf; ++j) row(j, j);
     for (std::size_t k = 0; k < g.layout.edge_nodes.size(); ++k)
@@ -239,6 +250,7 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
   if (o.face_constraints) {
     std::vector<int> planes(g.nv);
     std::iota(planes.begin(), planes.end(), 0);
+    for (int i = 0; i < g.nv; ++i) a.row_keys.push_back({3, i, 0});
     a.face = std::make_shared<FaceIntersectionConstraints>(l, std::move(planes), clearance);
     prob.add_constraint(a.face);
   }
@@ -254,6 +266,7 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
       rows.push_back({pt(e.right), pt(e.left), arr(g.p[e.a]), arr(g.p[e.b]),
                       1.0 / (len * g.mean_edge * g.mean_edge)});
       a.edge_ids.push_back(e.id);
+      a.row_keys.push_back({4, static_cast<long long>(k), 0});
     }
     a.edge = std::make_shared<EdgeIntersectionConstraints>(l, std::move(rows));
     prob.add_constraint(a.edge);
@@ -262,10 +275,13 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
   if (sep && sep->rows() > 0) {
     const double margin = o.separation_margin * H;
     std::vector<PlaneSideConstraints::Row> side;
-    for (const auto& r : sep->side)
+    for (const auto& r : sep->side) {
+      a.row_keys.push_back({5, r.plane, (r.node >= 0 ? 2LL * r.node : -2LL * (r.vertex + 1)) * 2 +
+                                            (r.sign > 0 ? 1 : 0)});
       side.push_back({r.plane, r.node >= 0 ? pt(r.node) : -1,
                       r.node >= 0 ? std::array<double, 3>{0, 0, 0} : arr(g.p[r.vertex]),
                       arr(g.p[r.plane]), r.sign});
+    }
     a.separation = std::make_shared<PlaneSideConstraints>(l, std::move(side), margin);
     prob.add_constraint(a.separation);
     // Prism walls: the plane through edge (u, w) of triangle j spanned by the edge and m_j;
@@ -276,6 +292,7 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
         const Vec3& u = g.p[g.tri[j][k]];
         const Vec3& w = g.p[g.tri[j][(k + 1) % 3]];
         prism.push_back({cls[j], arr(g.m[j].cross(w - u).normalized()), arr(u)});
+        a.row_keys.push_back({6, j, k});
       }
     // A small margin only: the walls of a narrow triangle are close together.
     a.front = std::make_shared<VertexIntersectionConstraints>(l, std::move(prism), 1e-3 * H);
@@ -311,6 +328,12 @@ SolverOptions with_defaults(const SolverOptions& s) {
   bool set = false;
   for (const auto& kv : r.ipopt_options) set = set || kv.first == "bound_relax_factor";
   if (!set) r.ipopt_options.push_back({"bound_relax_factor", "0"});
+  // MUMPS ordering: PORD. Most of the time is MUMPS's factorization of the KKT system; on the
+  // space-frame benchmark PORD took the time per iteration down by 1.2-1.8x from the default
+  // (automatic choice) with the same iterations where those are stable (docs/spaceframe.md).
+  set = false;
+  for (const auto& kv : r.ipopt_options) set = set || kv.first == "mumps_pivot_order";
+  if (!set) r.ipopt_options.push_back({"mumps_pivot_order", "4"});
   return r;
 }
 
@@ -423,6 +446,38 @@ int find(std::vector<int>& parent, int k) {
 /// valid frame, the verification decides, and the report keeps Ipopt's status.
 bool usable(const SolveResult& sr, double tol) { return sr.success || sr.max_violation <= tol; }
 
+/// Ipopt warm start between the solves of one node classing (lazy edge rounds, separation
+/// re-solves): the start point is the last solution (assemble's `start`), and the multipliers
+/// of the rows present before are carried over by row key; new rows start at 0 (Ipopt pushes
+/// them off the bound by warm_start_mult_bound_push).
+struct Warm {
+  std::map<std::array<long long, 3>, double> lambda;
+  SolverOptions options(const SolverOptions& so, const Assembled& a) const {
+    if (lambda.empty()) return so;
+    SolverOptions r = so;
+    r.warm_lambda.assign(a.row_keys.size(), 0.0);
+    for (std::size_t k = 0; k < a.row_keys.size(); ++k) {
+      const auto it = lambda.find(a.row_keys[k]);
+      if (it != lambda.end()) r.warm_lambda[k] = it->second;
+    }
+    auto set = [&](const char* name, const char* value) {
+      for (const auto& kv : r.ipopt_options)
+        if (kv.first == name) return;
+      r.ipopt_options.push_back({name, value});
+    };
+    set("mu_init", kWarmMuInit);
+    set("warm_start_bound_push", kWarmPush);
+    set("warm_start_slack_bound_push", kWarmPush);
+    set("warm_start_mult_bound_push", kWarmPush);
+    return r;
+  }
+  void keep(const Assembled& a, const SolveResult& sr, double tol) {
+    lambda.clear();
+    if (!usable(sr, tol) || sr.lambda.size() != a.row_keys.size()) return;
+    for (std::size_t k = 0; k < a.row_keys.size(); ++k) lambda[a.row_keys[k]] = sr.lambda[k];
+  }
+};
+
 /// Solves with the edge inequalities added lazily (an active-set outer loop): first without
 /// them, then with the rows that are violated or nearly active at the last solution, until the
 /// solution satisfies every row. A solution of the relaxed problem that satisfies all rows solves
@@ -441,7 +496,7 @@ Solved solve_lazily(const Geometry& g, const std::vector<int>& cls, int npts,
                     const SpaceFrameOptions& o, double H, double clearance,
                     const std::vector<double>* start, const std::vector<int>* prev_cls,
                     const SolverOptions& so, Progress& progress, std::vector<char>& mask,
-                    const Separation* sep) {
+                    const Separation* sep, Warm* warm) {
   Solved out;
   std::vector<double> x0;
   std::vector<int> cls0;
@@ -450,7 +505,8 @@ Solved solve_lazily(const Geometry& g, const std::vector<int>& cls, int npts,
   const int max_rounds = o.edge_active_set ? 12 : 1;
   for (int round = 0; round < max_rounds; ++round) {
     Assembled a = assemble(g, cls, npts, o, H, clearance, st, pc, &mask, sep);
-    SolveResult sr = solve(a.prob, so, progress);
+    SolveResult sr = solve(a.prob, warm ? warm->options(so, a) : so, progress);
+    if (warm) warm->keep(a, sr, std::max(so.constraint_tolerance, 1e-13));
     ++out.rounds;
     const int it = out.sr.iterations + sr.iterations;
     const double t = out.sr.seconds_total + sr.seconds_total;
@@ -586,8 +642,10 @@ Separated solve_separated(const PolyMesh& mesh, const Geometry& g, const std::ve
   std::vector<double> x0;
   const std::vector<double>* st = start;
   const std::vector<int>* pc = prev_cls;
+  Warm warm;  // multipliers of the last solve (same node classes throughout this loop)
   for (int round = 0;; ++round) {
-    Solved s = solve_lazily(g, cls, npts, o, H, clearance, st, pc, so, progress, mask, &sep);
+    Solved s = solve_lazily(g, cls, npts, o, H, clearance, st, pc, so, progress, mask, &sep,
+                            o.warm_start ? &warm : nullptr);
     if (round > 0) {
       s.sr.iterations += out.solved.sr.iterations;
       s.sr.seconds_total += out.solved.sr.seconds_total;
@@ -614,6 +672,10 @@ Separated solve_separated(const PolyMesh& mesh, const Geometry& g, const std::ve
     progress("separate", -1, std::to_string(pairs) + " intersecting pairs; re-solving with " +
                                  std::to_string(added) + " separation rows");
     ++out.separation_rounds;
+    // The first solve after new separation rows starts from the last point but without its
+    // multipliers: the new rows are violated by about the margin there, and a warm start
+    // (barrier 1e-6) from that point took BoonieChaotic from 275 to 321 iterations.
+    warm.lambda.clear();
     x0 = out.solved.sr.x;
     st = &x0, pc = &cls;
   }

@@ -103,6 +103,10 @@ struct SpaceFrameOptions {
   /// crosses), then the problem is re-solved from the last solution. At most this many
   /// re-solves (0: off, the test is left to the caller).
   int separation_rounds = 8;
+  /// Warm-start the lazy edge rounds and the separation re-solves with the last solution and
+  /// its multipliers (Ipopt's warm_start_init_point); false: each re-solve starts Ipopt afresh
+  /// from the last solution's point.
+  bool warm_start = true;
   /// Margin of the separation rows, as a fraction of the offset H.
   double separation_margin = 0.05;
   /// Largest k-gon planarity accepted for the dual faces.
