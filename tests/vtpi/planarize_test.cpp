@@ -54,8 +54,9 @@ TEST(VtpiPlanarize, PresetsNormalsAndBoundaryFixing) {
   o.fix_boundary = true;
   const auto r = vtpi::planarize(in, o, Progress::none());
   ASSERT_TRUE(r.success) << r.status;
-  for (auto v : in.vertices())
-    if (in.is_boundary(v)) EXPECT_EQ(to_eigen(in.point(v)), to_eigen(r.mesh.point(v)));
+  for (auto v : in.vertices()) {
+    if (in.is_boundary(v)) { EXPECT_EQ(to_eigen(in.point(v)), to_eigen(r.mesh.point(v))); }
+  }
   EXPECT_LT(vtpi::worst_planarity(planarity(r.mesh)), 1e-10);
 }
 

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "facet/vtpi/spaceframe.h"
+#include "polygon_triangulation.h"
 
 namespace facet::vtpi {
 namespace {
@@ -26,73 +27,6 @@ std::string at(const P3& p) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
   return buf;
-}
-
-/// Triangles covering a planar polygon exactly: ear clipping in the projection along the
-/// dominant axis of its normal, with CGAL's exact 2D orientation predicates (dropping a
-/// coordinate is exact). Returns false for polygons ear clipping cannot triangulate
-/// (self-intersecting, e.g. bowtie faces); `out` then holds the fan from the first corner.
-bool triangulate_polygon(const std::vector<P3>& pts, const std::vector<int>& cycle,
-                         std::vector<std::array<int, 3>>& out) {
-  out.clear();
-  const std::size_t n = cycle.size();
-  auto fan = [&] {
-    out.clear();
-    for (std::size_t k = 1; k + 1 < n; ++k) out.push_back({cycle[0], cycle[k], cycle[k + 1]});
-  };
-  if (n < 3) return true;
-  // Newell normal (double precision is enough to pick the projection axis).
-  double nx = 0, ny = 0, nz = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const P3 &a = pts[cycle[k]], &b = pts[cycle[(k + 1) % n]];
-    nx += (a.y() - b.y()) * (a.z() + b.z());
-    ny += (a.z() - b.z()) * (a.x() + b.x());
-    nz += (a.x() - b.x()) * (a.y() + b.y());
-  }
-  const int axis = std::abs(nx) >= std::abs(ny) && std::abs(nx) >= std::abs(nz) ? 0
-                   : std::abs(ny) >= std::abs(nz)                              ? 1
-                                                                               : 2;
-  const double sign = axis == 0 ? nx : axis == 1 ? ny : nz;
-  auto proj = [&](int id) {
-    const P3& p = pts[id];
-    return axis == 0 ? K::Point_2(p.y(), p.z()) : axis == 1 ? K::Point_2(p.z(), p.x())
-                                                            : K::Point_2(p.x(), p.y());
-  };
-  std::vector<int> rem(cycle.begin(), cycle.end());
-  if (sign < 0) std::reverse(rem.begin(), rem.end());  // counter-clockwise in the projection
-  while (rem.size() > 3) {
-    const std::size_t m = rem.size();
-    bool clipped = false;
-    for (std::size_t i = 0; i < m && !clipped; ++i) {
-      const int a = rem[(i + m - 1) % m], b = rem[i], c = rem[(i + 1) % m];
-      const K::Point_2 pa = proj(a), pb = proj(b), pc = proj(c);
-      const auto turn = CGAL::orientation(pa, pb, pc);
-      if (turn == CGAL::RIGHT_TURN) continue;
-      bool empty = true;
-      if (turn == CGAL::LEFT_TURN) {
-        for (std::size_t k = 0; k < m && empty; ++k) {
-          const int q = rem[k];
-          if (q == a || q == b || q == c) continue;
-          const K::Point_2 pq = proj(q);
-          if (pq == pa || pq == pb || pq == pc) continue;
-          empty = !(CGAL::orientation(pa, pb, pq) != CGAL::RIGHT_TURN &&
-                    CGAL::orientation(pb, pc, pq) != CGAL::RIGHT_TURN &&
-                    CGAL::orientation(pc, pa, pq) != CGAL::RIGHT_TURN);
-        }
-      }
-      if (!empty) continue;
-      if (turn == CGAL::LEFT_TURN) out.push_back({a, b, c});
-      rem.erase(rem.begin() + static_cast<long>(i));  // collinear corners are dropped
-      clipped = true;
-    }
-    if (!clipped) {
-      fan();
-      return false;
-    }
-  }
-  if (CGAL::orientation(proj(rem[0]), proj(rem[1]), proj(rem[2])) == CGAL::LEFT_TURN)
-    out.push_back({rem[0], rem[1], rem[2]});
-  return true;
 }
 
 }  // namespace
@@ -120,6 +54,8 @@ LayerIntersections check_layer_intersections(const PolyMesh& primal, const Polyg
   std::vector<std::vector<int>> cycles;
   std::vector<Tri> dtri;
   std::vector<int> dtri_face;
+  std::vector<Vec3> wp_vec;  // the same points for the shared triangulation
+  for (const auto& p : wp) wp_vec.emplace_back(p.x(), p.y(), p.z());
   std::vector<std::set<int>> faces_at_point(wp.size());
   std::vector<std::vector<std::array<int, 3>>> face_tris;
   for (std::size_t f = 0; f < dual.faces.size(); ++f) {
@@ -131,7 +67,7 @@ LayerIntersections check_layer_intersections(const PolyMesh& primal, const Polyg
     while (c.size() > 1 && c.front() == c.back()) c.pop_back();
     for (int w : c) faces_at_point[w].insert(static_cast<int>(f));
     std::vector<std::array<int, 3>> tris;
-    if (!triangulate_polygon(wp, c, tris)) ++out.non_simple_dual_faces;
+    if (!detail::triangulate_planar_polygon(wp_vec, c, tris)) ++out.non_simple_dual_faces;
     face_tris.push_back(tris);
     for (const auto& t : tris) {
       const P3 &a = wp[t[0]], &b = wp[t[1]], &d = wp[t[2]];
