@@ -18,6 +18,27 @@ PolyMesh two_triangles(double fold) {
   s.faces = {{0, 1, 2}, {1, 0, 3}};
   return build_polymesh(s);
 }
+
+double mean_edge(const PolyMesh& m) {
+  double mean = 0;
+  for (auto e : m.edges()) mean += m.calc_edge_length(e);
+  return mean / m.n_edges();
+}
+
+/// Independent of the code under test: uniform random apexes over the base triangle at heights
+/// in [z - eps, z + eps] (every VV lies in that slab of the base-orthogonal prism), each tested
+/// with valid() of a VV centred at z. Whether any of `n` is valid.
+bool sampler_finds_apex(ValidityVolume vv, double z, int n, std::mt19937_64& rng) {
+  vv.height = z;
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < n; ++i) {
+    double a = u(rng), b = u(rng);
+    if (a + b > 1) a = 1 - a, b = 1 - b;
+    const Vec3 p = (1 - a - b) * vv.base.v[0] + a * vv.base.v[1] + b * vv.base.v[2];
+    if (vv.valid(p + (z + vv.tolerance * (2 * u(rng) - 1)) * vv.base.normal)) return true;
+  }
+  return false;
+}
 }  // namespace
 
 TEST(Validity, BasicPrism) {
@@ -118,19 +139,50 @@ TEST(Validity, IsfHeightFieldMovesOnlyWhereNeededAndKeepsVolumesNonEmpty) {
   for (std::size_t f = 0; f < volumes.size(); ++f) {
     EXPECT_GE(field.heights[f], field.feasible_lo[f] - 1e-15);
     EXPECT_LE(field.heights[f], field.feasible_hi[f] + 1e-15);
-    // Non-empty: the apex over some point of the cross-section at h_T is valid (independent
-    // search over the incenter's normal line and a ring around it).
-    const Vec3 c = incenter(volumes[f].base), n = volumes[f].base.normal;
-    bool found = false;
-    for (int k = 0; k < 200 && !found; ++k) {
-      const double r = 0.002 * mean * (k / 8), phi = k * 2.39996;
-      const Vec3 ex = (volumes[f].base.v[1] - volumes[f].base.v[0]).normalized(), ey = n.cross(ex);
-      found = volumes[f].valid(c + field.heights[f] * n + r * (std::cos(phi) * ex + std::sin(phi) * ey));
-    }
-    EXPECT_TRUE(found) << "face " << f << " height " << field.heights[f];
+    // Non-empty at h_T (independent random sampler).
+    std::mt19937_64 rng(f);
+    EXPECT_TRUE(sampler_finds_apex(volumes[f], field.heights[f], 20000, rng)) << "face " << f << " height " << field.heights[f];
   }
+  // A face without a valid apex at the prescribed height must have moved.
+  const auto at_h = validity_volumes(roof, o);
+  std::mt19937_64 rng(7);
+  int needed = 0;
+  for (std::size_t f = 0; f < at_h.size(); ++f) {
+    if (sampler_finds_apex(at_h[f], o.height, 20000, rng)) continue;
+    ++needed;
+    EXPECT_GT(std::abs(field.heights[f] - o.height), 1e-9 * o.height) << "face " << f;
+  }
+  EXPECT_GT(needed, 0) << "the squashed roof needs moves";
   // Faces that did not need to move stay at the prescribed height, unless smoothing pulled them.
   int unmoved = 0;
   for (std::size_t f = 0; f < volumes.size(); ++f) unmoved += std::abs(field.heights[f] - o.height) <= 1e-9 * o.height;
   EXPECT_EQ(unmoved + field.moved.size(), roof.n_faces());
+}
+
+TEST(Validity, IsfHeightFieldKeepsThePrescribedHeightWhereItIsFeasible) {
+  // Regression: the feasibility samples tested apexes on the offset plane with a zero height
+  // band, which rounding rejected at random, so the feasible interval of almost every face
+  // collapsed to one sampled height and the field moved all faces by up to 60% of h (and left
+  // custom dies on arch/dos_tri_dome). Where every face has a valid ISF apex at the prescribed
+  // height (checked here by random sampling), the minimizer is h itself on every face.
+  for (const PolyMesh& mesh : {generate::hemisphere(6), generate::hypar(8)}) {
+    ValidityOptions o;
+    o.height = 0.2 * mean_edge(mesh);
+    o.tolerance = 0.02 * o.height;
+    o.isf = true;
+    const auto volumes = validity_volumes(mesh, o);
+    std::mt19937_64 rng(3);
+    for (std::size_t f = 0; f < volumes.size(); ++f)
+      ASSERT_TRUE(sampler_finds_apex(volumes[f], o.height, 20000, rng)) << "precondition: face " << f << " feasible at h";
+    const HeightField field = isf_height_field(mesh, o);
+    EXPECT_TRUE(field.infeasible.empty());
+    EXPECT_TRUE(field.moved.empty()) << field.moved.size() << " of " << mesh.n_faces() << " faces moved";
+    for (std::size_t f = 0; f < volumes.size(); ++f) {
+      EXPECT_NEAR(field.heights[f], o.height, 1e-9 * o.height) << "face " << f;
+      // The reported feasible interval holds the prescribed height and is not a single sample.
+      EXPECT_LE(field.feasible_lo[f], o.height);
+      EXPECT_GE(field.feasible_hi[f], o.height);
+      EXPECT_GT(field.feasible_hi[f] - field.feasible_lo[f], o.tolerance) << "face " << f;
+    }
+  }
 }

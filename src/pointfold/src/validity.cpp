@@ -130,11 +130,13 @@ std::array<Vec3, 3> cross_section(const ValidityVolume& vv, double z) {
 
 namespace {
 
-/// Whether the VV of `vv` (with its height replaced by z and no tolerance) holds a valid apex:
-/// samples of the cross-section at height z.
+/// Whether the VV of `vv` holds a valid apex at height z: samples of the cross-section at z,
+/// each tested by valid() with the height band narrowed to z (up to rounding: a point computed
+/// on the offset plane lies within about 1e-16 z of it, so an exact band would reject it at
+/// random and fragment the feasible heights).
 bool feasible_at(ValidityVolume vv, double z) {
   vv.height = z;
-  vv.tolerance = 0;
+  vv.tolerance = 1e-9 * z;
   const Vec3& n = vv.base.normal;
   const std::array<Vec3, 3> corners = cross_section(vv, z);
   if ((corners[1] - corners[0]).cross(corners[2] - corners[0]).dot(n) <= 0) return false;
@@ -158,27 +160,28 @@ HeightField isf_height_field(const PolyMesh& mesh, const ValidityOptions& option
   field.heights.assign(n, h);
   field.feasible_lo.assign(n, h);
   field.feasible_hi.assign(n, h);
-  // Feasible heights sampled on [h/20, 4h]; the contiguous feasible run nearest to h.
-  const int samples = 400;
-  std::vector<char> ok(samples + 1);
+  // Feasible heights sampled on a grid through h with step <= eps (so that every height of a
+  // feasible run has a feasible sample within its band [z - eps, z + eps], i.e. a non-empty VV)
+  // over [h/20, 4h]; scanned outwards from h to the nearest feasible sample, then along its
+  // contiguous feasible run (only those samples are tested).
+  const double step = std::min(h / 100, std::max(options.tolerance, h / 4000));
+  const int below = static_cast<int>(std::floor((h - h / 20) / step)), above = static_cast<int>(std::floor(3 * h / step));
+  auto z_of = [&](int k) { return h + step * k; };
   for (std::size_t f = 0; f < n; ++f) {
-    auto z_of = [&](int s) { return h / 20 + (4 * h - h / 20) * s / samples; };
-    for (int s = 0; s <= samples; ++s) ok[s] = feasible_at(volumes[f], z_of(s));
-    int best = -1;
-    double best_distance = std::numeric_limits<double>::infinity();
-    for (int s = 0; s <= samples; ++s) {
-      if (ok[s] && std::abs(z_of(s) - h) < best_distance) {
-        best_distance = std::abs(z_of(s) - h);
-        best = s;
-      }
+    auto ok = [&](int k) { return feasible_at(volumes[f], z_of(k)); };
+    int best = 0;
+    bool found = false;
+    for (int d = 0; d <= std::max(below, above) && !found; ++d) {
+      if (d <= below && ok(-d)) found = true, best = -d;
+      else if (d > 0 && d <= above && ok(d)) found = true, best = d;
     }
-    if (best < 0) {
+    if (!found) {
       field.infeasible.push_back(static_cast<int>(f));
       continue;
     }
     int lo = best, hi = best;
-    while (lo > 0 && ok[lo - 1]) --lo;
-    while (hi < samples && ok[hi + 1]) ++hi;
+    while (lo > -below && ok(lo - 1)) --lo;
+    while (hi < above && ok(hi + 1)) ++hi;
     field.feasible_lo[f] = z_of(lo);
     field.feasible_hi[f] = z_of(hi);
   }

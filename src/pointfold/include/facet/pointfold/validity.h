@@ -72,10 +72,13 @@ std::vector<ValidityVolume> validity_volumes(const PolyMesh& mesh, const Validit
 /// Section 7.5, "Combining Constraints": a smooth height field that keeps every VV non-empty
 /// under the ISF (and CC) constraints while staying as close as possible to the prescribed
 /// height: minimizes sum_T (h_T - h)^2 + smoothness * sum_{T~T'} (h_T - h_T')^2 over faces T and
-/// edge-adjacent pairs, subject to h_T in the feasible height interval of T (the interval of
-/// sampled heights, nearest to h, at which T's clipped cross-section holds an apex that
-/// satisfies every constraint). Solved by projected Gauss-Seidel (a strictly convex QP with box
-/// constraints, so it converges to the unique minimizer).
+/// edge-adjacent pairs, subject to h_T in the feasible height interval of T: the contiguous run,
+/// nearest to h, of sampled heights at which T's clipped cross-section holds an apex that
+/// satisfies every constraint. The samples lie on a grid through h over [h/20, 4h] with step
+/// min(h/100, max(eps, h/4000)), so when eps >= h/4000 every height in the run is within eps of
+/// a feasible sample: its VV is non-empty. Where h is feasible the minimizer is h itself.
+/// Solved by projected Gauss-Seidel (a strictly convex QP with box constraints, so it converges
+/// to the unique minimizer).
 struct HeightField {
   std::vector<double> heights;           ///< per face
   std::vector<double> feasible_lo, feasible_hi;
