@@ -186,13 +186,15 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
   });
   record_output(report, dir / "dies.csv");
 
-  std::size_t custom = 0, largest = 0;
+  std::size_t custom = 0, singletons = 0, largest = 0;
   for (const auto& d : result.dies) {
     custom += d.custom;
+    singletons += d.singleton;
     largest = std::max(largest, d.elements.size());
   }
   report["result"] = {{"elements", result.elements.size()},
                       {"unique_dies", result.dies.size()},
+                      {"singleton_dies", singletons},
                       {"custom_dies", custom},
                       {"largest_die", largest},
                       {"rationalization_gain", result.gain},
@@ -216,8 +218,8 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
                        {"phase_one_s", result.seconds_phase_one},
                        {"phase_two_s", result.seconds_phase_two}};
   std::ostringstream line;
-  line << "facet pointfold: " << result.elements.size() << " elements, " << result.dies.size() << " dies (" << custom
-       << " custom), gain " << std::setprecision(3) << 100 * result.gain << "%; wrote " << o.output_dir;
+  line << "facet pointfold: " << result.elements.size() << " elements, " << result.dies.size() << " dies (" << singletons
+       << " of one triangle, " << custom << " custom), gain " << std::setprecision(3) << 100 * result.gain << "%; wrote " << o.output_dir;
   say(o.common, line.str());
   return 0;
 }

@@ -3,7 +3,8 @@
 // radius 5% of the mean edge), h = 20% of the mean edge, eps = 2% of h, default levels and
 // memory budget. Each run is a forked child, so that its peak resident set (getrusage) and CPU
 // time are its own. Every result is re-verified (apex angles vs die, valid(T, a)) before it
-// is printed.
+// is printed. Columns "own": dies of one triangle (valid singletons); "cust": custom, invalid
+// elements of empty validity volumes.
 //
 // Usage: facet_bench_pointfold_rationalize [MESH | shell-roof:ROWS ...] [--configs cp,isf,cc]
 //                                          [--search-budget N] [--memory-mib M]
@@ -75,10 +76,10 @@ int run(const std::string& spec, const Config& c, std::uint64_t budget, std::uin
     invalid += !volumes[e.face].valid(e.apex);
   }
   const bool ok = worst <= 1e-9 && invalid == r.empty_volumes.size();
-  std::size_t custom = 0;
-  for (const auto& d : r.dies) custom += d.custom;
-  std::printf("%-24s %6zu  %-7s %5zu %4zu %6.1f%%  %7.1f %8.1f %8.1f %8.1f %8.1f %8.0f  %2d/%2d  %s\n", spec.c_str(),
-              mesh.n_faces(), c.name.c_str(), r.dies.size(), custom, 100 * r.gain, field_seconds, r.seconds_phase_one,
+  std::size_t custom = 0, own = 0;
+  for (const auto& d : r.dies) custom += d.custom, own += d.singleton;
+  std::printf("%-24s %6zu  %-7s %5zu %4zu %4zu %6.1f%%  %7.1f %8.1f %8.1f %8.1f %8.1f %8.0f  %2d/%2d  %s\n", spec.c_str(),
+              mesh.n_faces(), c.name.c_str(), r.dies.size(), own, custom, 100 * r.gain, field_seconds, r.seconds_phase_one,
               r.seconds_phase_two, wall, cpu, peak_memory_mib(), r.phase_one_levels, r.deepest_level,
               ok ? "verified" : "VERIFICATION FAILED");
   std::fflush(stdout);
@@ -106,7 +107,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(name, "isf")) configs.push_back({"CP+ISF", true, false});
     if (!std::strcmp(name, "cc")) configs.push_back({"CP+CC", false, true});
   }
-  std::printf("%-24s %6s  %-7s %5s %4s %7s  %7s %8s %8s %8s %8s %8s  %5s\n", "mesh", "faces", "constr", "dies", "cust",
+  std::printf("%-24s %6s  %-7s %5s %4s %4s %7s  %7s %8s %8s %8s %8s %8s  %5s\n", "mesh", "faces", "constr", "dies", "own", "cust",
               "gain", "field s", "phase I", "phase II", "wall s", "CPU s", "peak MiB", "lv");
   int failures = 0;
   for (const auto& m : meshes)

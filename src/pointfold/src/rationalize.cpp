@@ -622,7 +622,8 @@ class Rationalizer {
       e.height = vv.height_of(e.apex);
       e.ordering = 0;
       Die die;
-      die.custom = true;
+      die.singleton = true;
+      die.custom = !found;
       die.angles = apex_angles(vv.base, e.apex);
       e.die = static_cast<int>(result.dies.size());
       die.elements.push_back(e.face);

@@ -50,7 +50,12 @@ struct Element {
 struct Die {
   AngleTriplet angles{};
   std::vector<int> elements;  ///< faces cut from this die
-  bool custom = false;        ///< a singleton for one triangle (no shared die found or empty VV)
+  /// A die of one triangle, made after the greedy rounds for a triangle no shared die covers.
+  bool singleton = false;
+  /// A custom, invalid element: the triangle's VV is empty (listed in empty_volumes), so its
+  /// pyramid (apex at the prescribed height over the VV's centre) violates its constraints.
+  /// Always a singleton; a valid singleton is not custom.
+  bool custom = false;
 };
 
 struct RationalizeResult {
