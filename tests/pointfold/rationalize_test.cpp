@@ -288,3 +288,52 @@ TEST(Rationalize, NoWorseThanGreedySetCoverOverDenseSamples) {
   for (const auto& d : r.dies) first = std::max(first, d.elements.size());
   EXPECT_GE(first, static_cast<std::size_t>(best_first));
 }
+
+TEST(Rationalize, LeftoverTrianglesShareNoSampledTrihedron) {
+  // Regression: under CC (and ISF) the VVs are thin, a tight effort cap ends the octree search
+  // with pairable triangles left over, and those became dies of one triangle each (rgs_Taut
+  // CP+ISF: 9 such dies, every one pairable with another). Independent check: random valid
+  // apexes of each singleton's VV (drawn in the CC disc), their trihedra rebuilt by P3P on every
+  // other singleton in each cyclic ordering, are never valid there; and a die of one triangle
+  // is invalid (custom) only where no random sample of the VV is valid.
+  const PolyMesh roof = generate::shell_roof(6);
+  RationalizeOptions o = small_options(roof, 4, 9, 3);
+  o.validity.centricity_radius = 0.03 * mean_edge_length(roof);
+  o.search_budget = 20;
+  const auto r = rationalize(roof, o, Progress::none());
+  const auto volumes = validity_volumes(roof, o.validity);
+  std::vector<int> singles;
+  for (const auto& d : r.dies)
+    if (d.elements.size() == 1) singles.push_back(d.elements[0]);
+  ASSERT_GE(singles.size(), 2u) << "the test needs leftovers; dies " << r.dies.size();
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0, 1);
+  auto random_valid_apexes = [&](const ValidityVolume& vv, int wanted) {
+    std::vector<Vec3> out;
+    const Vec3& n = vv.base.normal;
+    const Vec3 ex = (vv.base.v[1] - vv.base.v[0]).normalized(), ey = n.cross(ex);
+    for (int i = 0; i < 20000 && static_cast<int>(out.size()) < wanted; ++i) {
+      const double r = vv.centricity_radius * std::sqrt(u(rng)), phi = 2 * M_PI * u(rng);
+      const Vec3 a = vv.center + (vv.height + vv.tolerance * (2 * u(rng) - 1)) * n + r * (std::cos(phi) * ex + std::sin(phi) * ey);
+      if (vv.valid(a)) out.push_back(a);
+    }
+    return out;
+  };
+  int pairable = 0;
+  for (const int f : singles) {
+    const auto apexes = random_valid_apexes(volumes[f], 40);
+    EXPECT_EQ(r.dies[r.elements[f].die].custom, apexes.empty()) << "face " << f;
+    EXPECT_EQ(r.elements[f].valid, volumes[f].valid(r.elements[f].apex)) << "face " << f;
+    for (const auto& a : apexes) {
+      const auto alpha = apex_angles(volumes[f].base, a);
+      for (const int g : singles) {
+        if (g == f) continue;
+        bool shared = false;
+        for (int ord = 0; ord < 3 && !shared; ++ord)
+          for (const Vec3& q : reconstruct_apexes(volumes[g].base.rotated(ord), alpha)) shared |= volumes[g].valid(q);
+        pairable += shared;
+      }
+    }
+  }
+  EXPECT_EQ(pairable, 0) << "dies of one triangle that could have shared a die";
+}

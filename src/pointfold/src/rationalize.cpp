@@ -11,6 +11,7 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <unordered_map>
 
 #include "facet/core/errors.h"
@@ -60,22 +61,82 @@ struct Cover {
   std::vector<Element> elements;  ///< covered faces with apex and ordering
 };
 
+/// Valid samples of a VV: a grid over its prism (5 layers of 91 barycentric points) and, under
+/// CC, a grid over the cylinder's disc (the axis and 3 rings of 12 points, on 5 layers), which
+/// the prism grid can miss when the radius is small against the triangle.
+std::vector<Vec3> valid_samples(const ValidityVolume& vv, const PrismVolume& prism) {
+  std::vector<Vec3> valid;
+  for (int layer = 0; layer < 5; ++layer) {
+    const double t = (layer + 0.5) / 5.0;
+    for (int i = 0; i <= 12; ++i)
+      for (int j = 0; j <= 12 - i; ++j) {
+        const Vec3 a = prism.point(Vec3(i / 12.0, j / 12.0, (12 - i - j) / 12.0), t);
+        if (vv.valid(a)) valid.push_back(a);
+      }
+    if (vv.centricity_radius >= 0) {
+      const Vec3& n = vv.base.normal;
+      const Vec3 ex = (vv.base.v[1] - vv.base.v[0]).normalized(), ey = n.cross(ex);
+      const Vec3 axis = vv.center + (vv.height + vv.tolerance * (2 * t - 1)) * n;
+      for (int ring = 0; ring <= 3; ++ring)
+        for (int k = 0; k < (ring ? 12 : 1); ++k) {
+          const double r = vv.centricity_radius * ring / 3.5, phi = 2 * M_PI * (k + 0.5 * (ring % 2)) / 12;
+          const Vec3 a = axis + r * (std::cos(phi) * ex + std::sin(phi) * ey);
+          if (vv.valid(a)) valid.push_back(a);
+        }
+    }
+  }
+  return valid;
+}
+
+/// A valid apex near the middle of the valid part of a VV: the prism's centroid if valid, then
+/// (under CC) the axis point at the prescribed height, else, of valid_samples, the one nearest
+/// to their mean (or the mean itself if valid). None if no sample is valid.
+std::optional<Vec3> central_valid_apex(const ValidityVolume& vv, const PrismVolume& prism) {
+  const Vec3 centroid = prism.centroid();
+  if (vv.valid(centroid)) return centroid;
+  if (vv.centricity_radius >= 0) {
+    const Vec3 axis = vv.center + vv.height * vv.base.normal;
+    if (vv.valid(axis)) return axis;
+  }
+  const std::vector<Vec3> valid = valid_samples(vv, prism);
+  if (valid.empty()) return std::nullopt;
+  Vec3 mean = Vec3::Zero();
+  for (const auto& a : valid) mean += a / double(valid.size());
+  if (vv.valid(mean)) return mean;
+  return *std::min_element(valid.begin(), valid.end(),
+                           [&](const Vec3& a, const Vec3& b) { return (a - mean).squaredNorm() < (b - mean).squaredNorm(); });
+}
+
 class Rationalizer {
  public:
   Rationalizer(const PolyMesh& mesh, const RationalizeOptions& options, Progress& progress)
       : options_(options), progress_(progress) {
     volumes_ = validity_volumes(mesh, options.validity, options.face_heights);
     prisms_.reserve(volumes_.size());
+    first_parachute_.assign(volumes_.size(), -1);
     for (const auto& vv : volumes_) prisms_.push_back(prism_volume(vv));
     for (std::size_t f = 0; f < volumes_.size(); ++f) {
       if (prisms_[f].empty) continue;
+      first_parachute_[f] = static_cast<int>(parachutes_.size());
       for (int o = 0; o < 3; ++o) parachutes_.push_back({static_cast<int>(f), o, volumes_[f].base.rotated(o)});
     }
+    // Seed apexes: a valid apex near the middle of each VV's valid region (under CC or ISF the
+    // prism's centroid is often invalid, and without a valid seed a thin VV is found only by a
+    // cell centre falling into it).
+    central_apex_.resize(volumes_.size());
+    has_central_apex_.assign(volumes_.size(), 0);
+    for (std::size_t f = 0; f < volumes_.size(); ++f) {
+      if (prisms_[f].empty) continue;
+      if (auto a = central_valid_apex(volumes_[f], prisms_[f])) {
+        central_apex_[f] = *a;
+        has_central_apex_[f] = 1;
+      }
+    }
     for (const auto& para : parachutes_) {
-      const Vec3 apex = prisms_[para.face].centroid();
+      const Vec3 apex = has_central_apex_[para.face] ? central_apex_[para.face] : prisms_[para.face].centroid();
       const AngleTriplet a = apex_angles(para.ordered_base, apex);
       seeds_.push_back({a[0], a[1], a[2]});
-      seed_valid_.push_back(volumes_[para.face].valid(apex));
+      seed_valid_.push_back(has_central_apex_[para.face]);
     }
   }
 
@@ -491,7 +552,7 @@ class Rationalizer {
   }
 
   /// Candidate trihedra of a cell: its centre (Figure 7.7's centerOfGravity(C)) and up to
-  /// kSeedsPerCell seed trihedra (angles of each parachute's VV-centroid apex) that lie inside
+  /// kSeedsPerCell seed trihedra (angles of each parachute's central valid apex) that lie inside
   /// the cell. Seeds are real valid trihedra of one triangle, so they find covers on
   /// thin parachutes long before a cell centre does, which tightens the bound early.
   void evaluate_candidates(const Cell& cell, Cover& best) const {
@@ -564,7 +625,6 @@ class Rationalizer {
   }
 
   void phase_two(RationalizeResult& result) {
-    const std::size_t n = volumes_.size();
     std::size_t done = 0;
     if (!root_ || root_->cell.prisms.empty()) return;
     while (true) {
@@ -575,62 +635,99 @@ class Rationalizer {
       result.peak_associations = std::max<std::uint64_t>(result.peak_associations, stored_associations_);
       ++result.greedy_rounds;
       if (best.bound < 2) break;
-      Die die;
-      die.angles = best.trihedron;
-      const int id = static_cast<int>(result.dies.size());
-      for (auto& e : best.elements) {
-        e.die = id;
-        covered_[e.face] = 1;
-        die.elements.push_back(e.face);
-        result.elements[e.face] = e;
-      }
-      done += best.elements.size();
-      result.dies.push_back(std::move(die));
-      progress_("phase II", double(done) / double(std::max<std::size_t>(1, n)),
-                std::to_string(result.dies.size()) + " dies, " + std::to_string(done) + " of " + std::to_string(n) +
-                    " triangles covered");
+      add_die(result, best, done);
+    }
+    // The octree search found no further shared cover (it stops after its effort cap, and
+    // conservative parachutes may overlap where no common trihedron is valid): the leftover
+    // triangles are few, so pair them directly, greedily, over sampled valid trihedra.
+    while (true) {
+      Cover best = leftover_cover();
+      if (best.bound < 2) break;
+      ++result.greedy_rounds;
+      ++result.leftover_dies;
+      add_die(result, best, done);
     }
   }
 
-  /// Triangles no shared die covers get their own die: a valid apex of their VV (the VV's
-  /// centroid if valid, else the first valid sample), or, for an empty VV, the prescribed
-  /// apex over the centre, marked invalid.
+  /// Makes the die of a cover and marks its triangles covered.
+  void add_die(RationalizeResult& result, Cover& best, std::size_t& done) {
+    const std::size_t n = volumes_.size();
+    Die die;
+    die.angles = best.trihedron;
+    const int id = static_cast<int>(result.dies.size());
+    for (auto& e : best.elements) {
+      e.die = id;
+      covered_[e.face] = 1;
+      die.elements.push_back(e.face);
+      result.elements[e.face] = e;
+    }
+    done += best.elements.size();
+    result.dies.push_back(std::move(die));
+    progress_("phase II", double(done) / double(std::max<std::size_t>(1, n)),
+              std::to_string(result.dies.size()) + " dies, " + std::to_string(done) + " of " + std::to_string(n) +
+                  " triangles covered");
+  }
+
+  /// The best cover of at least two of the uncovered triangles among candidate trihedra taken
+  /// from valid apexes of their VVs (the central one and up to K strided grid samples each,
+  /// K = 4096 / #uncovered in 2..32), each validated exactly (P3P, valid). Candidates are
+  /// evaluated in parallel and chosen in order, so any thread count gives the same die.
+  Cover leftover_cover() const {
+    Cover best;
+    std::vector<int> left;
+    for (std::size_t f = 0; f < volumes_.size(); ++f)
+      if (!covered_[f] && has_central_apex_[f]) left.push_back(static_cast<int>(f));
+    if (left.size() < 2) return best;
+    const std::size_t per_face = std::clamp<std::size_t>(4096 / left.size(), 2, 32);
+    std::vector<std::pair<int, int>> pairs;
+    std::vector<AngleTriplet> candidates;
+    for (const int f : left) {
+      for (int o = 0; o < 3; ++o) pairs.emplace_back(f, first_parachute_[f] + o);
+      const ValidityVolume& vv = volumes_[f];
+      const PrismVolume& prism = prisms_[f];
+      std::vector<Vec3> apexes{central_apex_[f]};
+      const std::vector<Vec3> grid = valid_samples(vv, prism);
+      const std::size_t stride = std::max<std::size_t>(1, (grid.size() + per_face - 2) / std::max<std::size_t>(1, per_face - 1));
+      for (std::size_t k = 0; k < grid.size(); k += stride) apexes.push_back(grid[k]);
+      for (const auto& a : apexes) candidates.push_back(apex_angles(vv.base, a));
+    }
+    std::vector<std::vector<Element>> covers(candidates.size());
+#pragma omp parallel for schedule(dynamic, 4)
+    for (long k = 0; k < static_cast<long>(candidates.size()); ++k) covers[k] = validly_covered(pairs, candidates[k]);
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      if (static_cast<int>(covers[k].size()) > best.bound) {
+        best.bound = static_cast<int>(covers[k].size());
+        best.trihedron = candidates[k];
+        best.elements = std::move(covers[k]);
+      }
+    }
+    return best;
+  }
+
+  /// Triangles no shared die covers get their own die: a valid apex of their VV
+  /// (central_valid_apex), or, where no sample of the VV is valid, the prescribed apex over
+  /// the centre, marked invalid (custom).
   void finish_singletons(RationalizeResult& result) {
     for (std::size_t f = 0; f < volumes_.size(); ++f) {
       if (covered_[f]) continue;
       const ValidityVolume& vv = volumes_[f];
       Element e;
       e.face = static_cast<int>(f);
-      bool found = false;
-      if (!prisms_[f].empty) {
-        const PrismVolume& prism = prisms_[f];
-        std::vector<Vec3> candidates{prism.centroid()};
-        for (int ti = 0; ti <= 4 && candidates.size() < 2000; ++ti)
-          for (int i = 0; i <= 12; ++i)
-            for (int j = 0; j <= 12 - i; ++j)
-              candidates.push_back(prism.point(Vec3(i / 12.0, j / 12.0, (12 - i - j) / 12.0), (ti + 0.5) / 5.0));
-        for (const auto& a : candidates) {
-          if (vv.valid(a)) {
-            e.apex = a;
-            found = true;
-            break;
-          }
-        }
-      }
-      if (!found) e.apex = vv.center + vv.height * vv.base.normal;
-      e.valid = found;
+      const bool found = has_central_apex_[f];
+      e.apex = found ? central_apex_[f] : Vec3(vv.center + vv.height * vv.base.normal);
+      e.valid = vv.valid(e.apex);
       e.height = vv.height_of(e.apex);
       e.ordering = 0;
       Die die;
       die.singleton = true;
-      die.custom = !found;
+      die.custom = !e.valid;
       die.angles = apex_angles(vv.base, e.apex);
       e.die = static_cast<int>(result.dies.size());
       die.elements.push_back(e.face);
       result.dies.push_back(die);
       result.elements[f] = e;
       // A VV whose prism is non-empty but has no valid sample counts as empty too.
-      if (!found && !prisms_[f].empty) result.empty_volumes.push_back(static_cast<int>(f));
+      if (!e.valid && !prisms_[f].empty) result.empty_volumes.push_back(static_cast<int>(f));
       covered_[f] = 1;
     }
     std::sort(result.empty_volumes.begin(), result.empty_volumes.end());
@@ -643,6 +740,9 @@ class Rationalizer {
   std::vector<Parachute> parachutes_;
   std::vector<Vec3> seeds_;          ///< seed trihedron of each parachute
   std::vector<char> seed_valid_;
+  std::vector<int> first_parachute_; ///< per face: index of its ordering-0 parachute (-1: empty VV)
+  std::vector<Vec3> central_apex_;   ///< per face: central_valid_apex of its VV
+  std::vector<char> has_central_apex_;
   static constexpr std::size_t kSeedsPerCell = 24;
   static constexpr std::uint64_t kNoCoverFactor = 100;
   std::vector<char> covered_;

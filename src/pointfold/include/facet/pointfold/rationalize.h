@@ -67,6 +67,7 @@ struct RationalizeResult {
   int deepest_level = 0;          ///< deepest octree level visited
   std::uint64_t peak_associations = 0;
   int greedy_rounds = 0;
+  int leftover_dies = 0;          ///< shared dies found by pairing the octree search's leftovers directly
   std::uint64_t prism_geometries = 0;  ///< sub-prism enclosures computed
   std::uint64_t cache_generations = 0; ///< times the full geometry cache was cleared
   std::uint64_t peak_cache_entries = 0;
