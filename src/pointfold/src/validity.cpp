@@ -130,32 +130,28 @@ std::array<Vec3, 3> cross_section(const ValidityVolume& vv, double z) {
 
 namespace {
 
-/// Whether at least `min_share` (and at least one) of the samples of the cross-section of `vv`
-/// at height z (a 12-step barycentric grid, 91 points) are valid apexes, each tested by valid()
-/// with the height band narrowed to z (up to rounding: a point computed on the offset plane
-/// lies within about 1e-16 z of it, so an exact band would reject it at random and fragment the
-/// feasible heights). False where the section is inverted (the side planes have closed).
-bool feasible_at(ValidityVolume vv, double z, double min_share) {
+/// Whether the VV of `vv` holds a valid apex at height z: samples of the cross-section at z
+/// (a 12-step barycentric grid), each tested by valid() with the height band narrowed to z up
+/// to rounding (a point computed on the offset plane lies within about 1e-16 z of it, so an
+/// exact band would reject it at random and fragment the feasible heights).
+bool feasible_at(ValidityVolume vv, double z) {
   vv.height = z;
   vv.tolerance = 1e-9 * z;
   const Vec3& n = vv.base.normal;
   const std::array<Vec3, 3> corners = cross_section(vv, z);
   if ((corners[1] - corners[0]).cross(corners[2] - corners[0]).dot(n) <= 0) return false;
-  const int steps = 12, total = (steps + 1) * (steps + 2) / 2;
-  const int needed = std::max(1, static_cast<int>(std::ceil(min_share * total - 1e-9)));
-  int valid = 0;
+  const int steps = 12;
   for (int i = 0; i <= steps; ++i)
     for (int j = 0; j <= steps - i; ++j) {
       const double a = double(i) / steps, b = double(j) / steps;
-      valid += vv.valid((1 - a - b) * corners[0] + a * corners[1] + b * corners[2]);
-      if (valid >= needed) return true;
+      if (vv.valid((1 - a - b) * corners[0] + a * corners[1] + b * corners[2])) return true;
     }
   return false;
 }
 
 }  // namespace
 
-HeightField isf_height_field(const PolyMesh& mesh, const ValidityOptions& options, double smoothness, double min_share) {
+HeightField isf_height_field(const PolyMesh& mesh, const ValidityOptions& options, double smoothness) {
   const auto volumes = validity_volumes(mesh, options);
   const std::size_t n = volumes.size();
   const double h = options.height;
@@ -171,18 +167,12 @@ HeightField isf_height_field(const PolyMesh& mesh, const ValidityOptions& option
   const int below = static_cast<int>(std::floor((h - h / 20) / step)), above = static_cast<int>(std::floor(3 * h / step));
   auto z_of = [&](int k) { return h + step * k; };
   for (std::size_t f = 0; f < n; ++f) {
-    // Heights where at least min_share of the section is valid; if there are none, any
-    // non-empty section (a thin VV is still better than an empty one).
-    double share = min_share;
-    auto ok = [&](int k) { return feasible_at(volumes[f], z_of(k), share); };
+    auto ok = [&](int k) { return feasible_at(volumes[f], z_of(k)); };
     int best = 0;
     bool found = false;
-    for (int pass = 0; pass < 2 && !found; ++pass, share = 0) {
-      for (int d = 0; d <= std::max(below, above) && !found; ++d) {
-        if (d <= below && ok(-d)) found = true, best = -d;
-        else if (d > 0 && d <= above && ok(d)) found = true, best = d;
-      }
-      if (!found && pass == 0 && min_share > 0) field.thin.push_back(static_cast<int>(f));
+    for (int d = 0; d <= std::max(below, above) && !found; ++d) {
+      if (d <= below && ok(-d)) found = true, best = -d;
+      else if (d > 0 && d <= above && ok(d)) found = true, best = d;
     }
     if (!found) {
       field.infeasible.push_back(static_cast<int>(f));

@@ -84,11 +84,9 @@ struct HeightField {
   std::vector<double> feasible_lo, feasible_hi;
   std::vector<int> moved;                ///< faces whose height differs from the prescribed one
   std::vector<int> infeasible;           ///< faces with no feasible height at all (kept at h)
-  std::vector<int> thin;                 ///< faces with no height reaching min_share (any non-empty one used)
   double max_move = 0;                   ///< largest |h_T - h|
   int iterations = 0;
 };
-HeightField isf_height_field(const PolyMesh& mesh, const ValidityOptions& options, double smoothness = 1.0,
-                             double min_share = 0);
+HeightField isf_height_field(const PolyMesh& mesh, const ValidityOptions& options, double smoothness = 1.0);
 
 }  // namespace facet::pointfold
