@@ -203,6 +203,7 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
                       {"deepest_octree_level", result.deepest_level},
                       {"peak_associations", result.peak_associations},
                       {"greedy_rounds", result.greedy_rounds},
+                      {"leftover_dies", result.leftover_dies},
                       {"prism_geometries", result.prism_geometries},
                       {"geometry_cache_generations", result.cache_generations},
                       {"geometry_cache_peak_entries", result.peak_cache_entries},

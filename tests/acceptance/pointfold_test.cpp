@@ -169,7 +169,7 @@ TEST(AcceptancePointfold, DomeWithCollisionPrevention) {
 TEST(AcceptancePointfold, DomeWithCollisionPreventionAndIsf) {
   if (test::data_dir().empty()) GTEST_SKIP() << "../shared/data is absent";
   const FoldRun r = run_and_verify("arch/dos_tri_dome.obj", " --isf 20,50", 0, true);
-  EXPECT_GE(r.gain, 0.95);
+  EXPECT_GE(r.gain, 0.96);  // Table 7.1's CP+ISF level (95.6% before the height field's fix)
 }
 
 TEST(AcceptancePointfold, DomeWithCollisionPreventionAndCentricity) {
