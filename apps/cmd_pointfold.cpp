@@ -1,6 +1,10 @@
 // facet pointfold: anti-diversification of triangle-based point-folded elements (Chapter 7).
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -62,7 +66,28 @@ std::string deg(double radians) {
   return s.str();
 }
 
+/// OpenMP threads that wait actively spin between the rationalization's many short parallel
+/// regions (measured on arch/dos_tri_dome CP at load 7: 14.4 s user CPU by default, 11.5 s
+/// with OMP_WAIT_POLICY=PASSIVE, same result). libgomp reads the variable when it is loaded,
+/// before main, so setenv() alone has no effect (measured: 14.2 s); if the user has not chosen
+/// a policy, the command sets it and executes itself again with the same arguments.
+void ensure_passive_wait_policy() {
+  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("FACET_POINTFOLD_NO_REEXEC")) return;
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::vector<std::string> args;
+  for (std::string a; std::getline(in, a, '\0');) args.push_back(a);
+  if (args.empty()) return;
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
+  setenv("FACET_POINTFOLD_NO_REEXEC", "1", 1);  // never loop, whatever happens to the variable
+  execv("/proc/self/exe", argv.data());
+  // execv failed (no /proc): carry on with the active policy.
+}
+
 int run_pointfold(const PointfoldOptions& o, json& report) {
+  ensure_passive_wait_policy();
   namespace fs = std::filesystem;
   const std::uint64_t memory_budget = parse_memory(o.memory);
   if (!o.isf.empty() && (o.isf.size() != 2 || !(o.isf[0] >= 0 && o.isf[0] < o.isf[1] && o.isf[1] <= 90))) {
@@ -186,13 +211,15 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
   });
   record_output(report, dir / "dies.csv");
 
-  std::size_t custom = 0, largest = 0;
+  std::size_t custom = 0, singletons = 0, largest = 0;
   for (const auto& d : result.dies) {
     custom += d.custom;
+    singletons += d.singleton;
     largest = std::max(largest, d.elements.size());
   }
   report["result"] = {{"elements", result.elements.size()},
                       {"unique_dies", result.dies.size()},
+                      {"singleton_dies", singletons},
                       {"custom_dies", custom},
                       {"largest_die", largest},
                       {"rationalization_gain", result.gain},
@@ -201,6 +228,7 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
                       {"deepest_octree_level", result.deepest_level},
                       {"peak_associations", result.peak_associations},
                       {"greedy_rounds", result.greedy_rounds},
+                      {"leftover_dies", result.leftover_dies},
                       {"prism_geometries", result.prism_geometries},
                       {"geometry_cache_generations", result.cache_generations},
                       {"geometry_cache_peak_entries", result.peak_cache_entries},
@@ -216,8 +244,8 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
                        {"phase_one_s", result.seconds_phase_one},
                        {"phase_two_s", result.seconds_phase_two}};
   std::ostringstream line;
-  line << "facet pointfold: " << result.elements.size() << " elements, " << result.dies.size() << " dies (" << custom
-       << " custom), gain " << std::setprecision(3) << 100 * result.gain << "%; wrote " << o.output_dir;
+  line << "facet pointfold: " << result.elements.size() << " elements, " << result.dies.size() << " dies (" << singletons
+       << " of one triangle, " << custom << " custom), gain " << std::setprecision(3) << 100 * result.gain << "%; wrote " << o.output_dir;
   say(o.common, line.str());
   return 0;
 }

@@ -50,7 +50,12 @@ struct Element {
 struct Die {
   AngleTriplet angles{};
   std::vector<int> elements;  ///< faces cut from this die
-  bool custom = false;        ///< a singleton for one triangle (no shared die found or empty VV)
+  /// A die of one triangle, made after the greedy rounds for a triangle no shared die covers.
+  bool singleton = false;
+  /// A custom, invalid element: the triangle's VV is empty (listed in empty_volumes), so its
+  /// pyramid (apex at the prescribed height over the VV's centre) violates its constraints.
+  /// Always a singleton; a valid singleton is not custom.
+  bool custom = false;
 };
 
 struct RationalizeResult {
@@ -62,6 +67,7 @@ struct RationalizeResult {
   int deepest_level = 0;          ///< deepest octree level visited
   std::uint64_t peak_associations = 0;
   int greedy_rounds = 0;
+  int leftover_dies = 0;          ///< shared dies found by pairing the octree search's leftovers directly
   std::uint64_t prism_geometries = 0;  ///< sub-prism enclosures computed
   std::uint64_t cache_generations = 0; ///< times the full geometry cache was cleared
   std::uint64_t peak_cache_entries = 0;
