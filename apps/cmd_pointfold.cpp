@@ -1,10 +1,6 @@
 // facet pointfold: anti-diversification of triangle-based point-folded elements (Chapter 7).
-#include <unistd.h>
-
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -66,28 +62,7 @@ std::string deg(double radians) {
   return s.str();
 }
 
-/// OpenMP threads that wait actively spin between the rationalization's many short parallel
-/// regions (measured on arch/dos_tri_dome CP at load 7: 14.4 s user CPU by default, 11.5 s
-/// with OMP_WAIT_POLICY=PASSIVE, same result). libgomp reads the variable when it is loaded,
-/// before main, so setenv() alone has no effect (measured: 14.2 s); if the user has not chosen
-/// a policy, the command sets it and executes itself again with the same arguments.
-void ensure_passive_wait_policy() {
-  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("FACET_POINTFOLD_NO_REEXEC")) return;
-  std::ifstream in("/proc/self/cmdline", std::ios::binary);
-  std::vector<std::string> args;
-  for (std::string a; std::getline(in, a, '\0');) args.push_back(a);
-  if (args.empty()) return;
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
-  setenv("FACET_POINTFOLD_NO_REEXEC", "1", 1);  // never loop, whatever happens to the variable
-  execv("/proc/self/exe", argv.data());
-  // execv failed (no /proc): carry on with the active policy.
-}
-
 int run_pointfold(const PointfoldOptions& o, json& report) {
-  ensure_passive_wait_policy();
   namespace fs = std::filesystem;
   const std::uint64_t memory_budget = parse_memory(o.memory);
   if (!o.isf.empty() && (o.isf.size() != 2 || !(o.isf[0] >= 0 && o.isf[0] < o.isf[1] && o.isf[1] <= 90))) {
