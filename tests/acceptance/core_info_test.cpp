@@ -31,7 +31,9 @@ TEST(AcceptanceInfo, EveryMeshAgreesWithTheIndex) {
     for (const char* key : {"vertices", "edges", "faces", "boundary_loops", "components", "euler_characteristic"}) {
       EXPECT_EQ(got[key].get<long>(), expected[key].get<long>()) << name << ": " << key;
     }
-    if (!expected["genus"].is_null()) EXPECT_EQ(got["genus"].get<long>(), expected["genus"].get<long>()) << name;
+    if (!expected["genus"].is_null()) {
+      EXPECT_EQ(got["genus"].get<long>(), expected["genus"].get<long>()) << name;
+    }
     for (auto& [degree, count] : expected["face_degrees"].items()) {
       EXPECT_EQ(got["face_degrees"][degree].get<long>(), count.get<long>()) << name << ": degree " << degree;
     }
