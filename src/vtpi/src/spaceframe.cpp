@@ -325,15 +325,11 @@ SolverOptions with_defaults(const SolverOptions& s) {
   SolverOptions r = s;
   // Ipopt relaxes inequality bounds by 1e-8 by default; the Section 5.1 inequalities must hold
   // as stated, so no relaxation unless the user asks for it.
-  bool set = false;
-  for (const auto& kv : r.ipopt_options) set = set || kv.first == "bound_relax_factor";
-  if (!set) r.ipopt_options.push_back({"bound_relax_factor", "0"});
+  r.default_ipopt_option("bound_relax_factor", "0");
   // MUMPS ordering: PORD. Most of the time is MUMPS's factorization of the KKT system; on the
   // space-frame benchmark PORD took the time per iteration down by 1.2-1.8x from the default
   // (automatic choice) with the same iterations where those are stable (docs/spaceframe.md).
-  set = false;
-  for (const auto& kv : r.ipopt_options) set = set || kv.first == "mumps_pivot_order";
-  if (!set) r.ipopt_options.push_back({"mumps_pivot_order", "4"});
+  r.default_ipopt_option("mumps_pivot_order", "4");
   return r;
 }
 
@@ -460,15 +456,10 @@ struct Warm {
       const auto it = lambda.find(a.row_keys[k]);
       if (it != lambda.end()) r.warm_lambda[k] = it->second;
     }
-    auto set = [&](const char* name, const char* value) {
-      for (const auto& kv : r.ipopt_options)
-        if (kv.first == name) return;
-      r.ipopt_options.push_back({name, value});
-    };
-    set("mu_init", kWarmMuInit);
-    set("warm_start_bound_push", kWarmPush);
-    set("warm_start_slack_bound_push", kWarmPush);
-    set("warm_start_mult_bound_push", kWarmPush);
+    r.default_ipopt_option("mu_init", kWarmMuInit);
+    r.default_ipopt_option("warm_start_bound_push", kWarmPush);
+    r.default_ipopt_option("warm_start_slack_bound_push", kWarmPush);
+    r.default_ipopt_option("warm_start_mult_bound_push", kWarmPush);
     return r;
   }
   void keep(const Assembled& a, const SolveResult& sr, double tol) {

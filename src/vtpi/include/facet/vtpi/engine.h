@@ -123,6 +123,13 @@ struct SolverOptions {
   bool omit_constraint_hessians = false;
   /// Extra Ipopt options as name=value pairs (numbers are detected), for experiments.
   std::vector<std::pair<std::string, std::string>> ipopt_options;
+  /// Adds name=value to ipopt_options unless the user already gave that option (an
+  /// application's default that --ipopt can override).
+  void default_ipopt_option(const std::string& name, const std::string& value) {
+    for (const auto& kv : ipopt_options)
+      if (kv.first == name) return;
+    ipopt_options.push_back({name, value});
+  }
   /// Ipopt warm start (optional; empty: cold start, the default). Multipliers of a previous
   /// solve, e.g. SolveResult::lambda mapped onto this problem's rows (new rows 0): one per
   /// constraint row, and (optionally, empty: 0) one per variable for the lower / upper bound
