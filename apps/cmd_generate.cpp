@@ -31,6 +31,7 @@ PolyMesh make_shape(const GenerateOptions& o) {
   if (o.shape == "cylinder") { const int nu = pick(24); return generate::cylinder(nu, std::max(1, nu / 3)); }
   if (o.shape == "shell-roof") return generate::shell_roof(pick(14));
   if (o.shape == "quad-grid") return generate::twisted_quad_grid(pick(10));
+  if (o.shape == "decocube") return generate::decocube(pick(3));
   throw InputError("unknown shape '" + o.shape + "'");
 }
 
@@ -47,6 +48,7 @@ void register_generate(CLI::App& app) {
       "  cylinder      open quad cylinder, two boundary loops [24 x 8 quads]\n"
       "  shell-roof    freeform shell roof of fairly regular triangles [14 rows: 468 faces]\n"
       "  quad-grid     non-planar quad grid on a doubly curved surface [10 x 10 quads]\n"
+      "  decocube      decocube as in the dissertation (implicit, genus 13, CGAL-meshed) [3: 1038 faces]\n"
       "Examples:\n"
       "  facet generate icosphere -o sphere.obj\n"
       "  facet generate torus --quads --resolution 24 -o torus.off\n"

@@ -2,9 +2,10 @@
 //
 // The dissertation reports, for Ipopt + MA57 on an i7 of 2013: DECOCUBE (960 triangles) 5 s with
 // E_pos only, 50 s with E_pos + E_norm, 90 s with fairing as well; KITTEN (3352 triangles) 360 s
-// with E_pos + E_norm, 1300 s with higher fairing. Neither mesh is in ../shared/data, so closed
-// meshes of the same sizes stand in (helmet, anchor, rotor ~1000 triangles; elk, couplingdown
-// ~3300-3700 triangles). The weights of those runs are not given; the configurations here are
+// with E_pos + E_norm, 1300 s with higher fairing. Neither mesh is in ../shared/data: a
+// decocube of 1038 triangles is generated (facet/core/generators.h; the same implicit model,
+// not the same triangulation), and closed meshes of the same sizes stand in (helmet, anchor,
+// rotor ~1000 triangles; elk, couplingdown ~3300-3700 triangles). The weights of those runs are not given; the configurations here are
 // ours and printed with every row:
 //   pos        w_pos 1
 //   pos+norm   w_pos 1, w_norm 0.1
@@ -22,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "facet/core/generators.h"
 #include "facet/core/io.h"
 #include "facet/core/report.h"
 #include "facet/vtpi/dualize.h"
@@ -92,6 +94,11 @@ int main(int argc, char** argv) {
       const PolyMesh m = read_mesh(pos[1]);
       for (const auto& c : configs) run(fs::path(pos[1]).filename().string(), m, c);
       return 0;
+    }
+    // The dissertation's model itself, generated (facet generate decocube: 1038 triangles).
+    {
+      const PolyMesh m = generate::decocube(3);
+      for (const auto& c : configs) run("decocube (generated)", m, c);
     }
     const fs::path data = pos.empty() ? fs::path(FACET_DEFAULT_DATA_DIR) : fs::path(pos[0]);
     for (const char* f : {"closed/helmet.off", "closed/anchor.off", "closed/rotor.off", "closed/elk.off",

@@ -1,6 +1,7 @@
 // Counts and topology of every built-in shape, checked with compute_mesh_stats and by hand.
 #include <gtest/gtest.h>
 
+#include "facet/core/errors.h"
 #include "facet/core/generators.h"
 #include "facet/core/metrics.h"
 #include "facet/core/stats.h"
@@ -91,4 +92,24 @@ TEST(Generators, AreDeterministic) {
   const PolyMesh a = generate::double_torus(2), b = generate::double_torus(2);
   ASSERT_EQ(a.n_vertices(), b.n_vertices());
   for (auto v : a.vertices()) EXPECT_EQ(a.point(v), b.point(b.vertex_handle(v.idx())));
+}
+
+TEST(Generators, DecocubeIsAClosedGenus13SurfaceNearItsImplicitForm) {
+  const PolyMesh a = generate::decocube(3);
+  EXPECT_EQ(a.n_faces(), 1038u);
+  expect_topology(a, -24, 0, 13);
+  // Every vertex on the implicit surface f = 0 (the mesher's oracle bisects to 1e-9 of the
+  // bounding sphere's size): f changes sign across it, |f| is small against its range.
+  for (auto v : a.vertices()) {
+    const auto p = a.point(v);
+    const double x2 = p[0] * p[0], y2 = p[1] * p[1], z2 = p[2] * p[2], aa = 0.95 * 0.95;
+    auto ring = [&](double u2, double v2, double w2) {
+      return (u2 + v2 - aa) * (u2 + v2 - aa) + (w2 - 1) * (w2 - 1);
+    };
+    EXPECT_NEAR(ring(x2, y2, z2) * ring(y2, z2, x2) * ring(z2, x2, y2) - 0.01, 0.0, 1e-6);
+  }
+  const PolyMesh b = generate::decocube(3);
+  ASSERT_EQ(b.n_vertices(), a.n_vertices());
+  for (auto v : a.vertices()) EXPECT_EQ(a.point(v), b.point(b.vertex_handle(v.idx())));
+  EXPECT_THROW(generate::decocube(2), InputError);
 }

@@ -291,7 +291,7 @@ PolyMesh twisted_quad_grid(int n, double twist) {
 }
 
 std::vector<std::string> shape_names() {
-  return {"icosphere", "torus", "double-torus", "hemisphere", "hypar", "cylinder", "shell-roof", "quad-grid"};
+  return {"icosphere", "torus", "double-torus", "hemisphere", "hypar", "cylinder", "shell-roof", "quad-grid", "decocube"};
 }
 
 }  // namespace facet::generate

@@ -43,6 +43,14 @@ PolyMesh shell_roof(int n = 14);
 /// the principal directions, so its quads are not planar (input for planarization).
 PolyMesh twisted_quad_grid(int n = 10, double twist = 0.6);
 
+/// A DECOCUBE as in the dissertation's Section 3.4 (Figure 3.4; its mesh is not public): the
+/// implicit decocube (MathWorld's form with a = 0.95, c = 0.01: six rings on the faces of the
+/// cube [-1,1]^3, fused where they meet at the 12 edge midpoints; closed, genus 13) meshed by
+/// CGAL's surface mesher (facet angles >= 30 degrees, Delaunay balls of radius <= 2/resolution,
+/// distance <= 0.2/resolution); deterministic. Resolution 3..40; 3 gives 1038 triangles (the
+/// dissertation's has 960).
+PolyMesh decocube(int resolution = 3);
+
 /// Names accepted by `facet generate`.
 std::vector<std::string> shape_names();
 
