@@ -130,6 +130,14 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
     res.seconds_setup = setup_clock.seconds();
   } else {
     const Layout l{np, nv, 0};
+    // MUMPS on the dual KKT systems (docs/vtpi.md, "Dualize"): AMD ordering instead of METIS, no
+    // scaling, workspace 2x MUMPS's estimate instead of 11x (perf: page faults and memset of
+    // it on every factorization): 1.5-2x less CPU per iteration on 1000-3700 triangles, and
+    // different iterate paths where the problem is ill-conditioned. --ipopt overrides.
+    SolverOptions solver = o.solver;
+    solver.default_ipopt_option("mumps_pivot_order", "0");
+    solver.default_ipopt_option("mumps_scaling", "0");
+    solver.default_ipopt_option("mumps_mem_percent", "100");
     auto run = [&](double w_fair, double w_norm) {
       Problem prob;
       prob.allocate(l);
@@ -192,7 +200,7 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
       }
       res.seconds_setup += setup_clock.seconds();
       setup_clock.restart();
-      res.solve = solve(prob, o.solver, progress);
+      res.solve = solve(prob, solver, progress);
       setup_clock.restart();  // a retry's setup must not count this solve
       ++res.solves;
       res.iterations += res.solve.iterations;
