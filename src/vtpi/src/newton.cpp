@@ -781,7 +781,17 @@ SolveResult solve(const Problem& problem, const SolverOptions& options, Progress
   progress("optimize", -1, "Ipopt (" + why + ")");
   SolverOptions rest = options;
   if (options.time_limit > 0) rest.time_limit = options.time_limit - newton.seconds_total;
-  SolveResult r = solve_ipopt(problem, rest, progress);
+  // Ipopt continues from Newton's last iterate (planes restored) where that is closer to
+  // feasibility than the start, since Newton's homotopy has then done part of the work
+  // (sword_quad_dominant.obj: 146 -> 38 Ipopt iterations, a lower energy); else from the start.
+  Problem from_newton;
+  const bool warm = reduced && newton.max_violation < problem.max_violation(problem.start.data());
+  if (warm) {
+    from_newton = problem;
+    from_newton.start = newton.x;
+    why += "; Ipopt started from Newton's last iterate";
+  }
+  SolveResult r = solve_ipopt(warm ? from_newton : problem, rest, progress);
   r.method_note = why;
   if (reduced) {
     r.newton_iterations = newton.iterations;
