@@ -24,8 +24,8 @@ using Point3 = GT::Point_3;
 using FT = GT::FT;
 
 /// The decocube of the dissertation's Figure 3.4 (after Fu et al. 2010; the implicit form of
-/// Weisstein's MathWorld "Decocube"): six rings on the faces of a cube, fused into a closed
-/// surface of genus 5.
+/// Weisstein's MathWorld "Decocube"): six rings on the faces of a cube, fused where they meet
+/// at the 12 edge midpoints into a closed surface of genus 13 (6 rings + 12 junctions - 6 + 1).
 FT decocube_function(Point3 p) {
   constexpr double a = 0.95, c = 0.01;
   const double x2 = p.x() * p.x(), y2 = p.y() * p.y(), z2 = p.z() * p.z();
@@ -44,10 +44,14 @@ PolyMesh decocube(int resolution) {
   // Facets: angles >= 30 degrees, Delaunay balls of radius <= 2/resolution, distance to the
   // surface <= 0.2/resolution.
   const CGAL::Surface_mesh_default_criteria_3<Tr> criteria(30.0, 2.0 / resolution, 0.2 / resolution);
-  CGAL::get_default_random() = CGAL::Random(0);  // the mesher's initial points: deterministic
+  // The mesher's initial points come from CGAL's default random generator: seed it for a
+  // deterministic mesh, and give other CGAL code in this thread its generator back afterwards.
+  const CGAL::Random saved = CGAL::get_default_random();
+  CGAL::get_default_random() = CGAL::Random(0);
   Tr tr;
   C2t3 c2t3(tr);
   CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_tag());
+  CGAL::get_default_random() = saved;
   CGAL::Surface_mesh<Point3> sm;
   CGAL::facets_in_complex_2_to_triangle_mesh(c2t3, sm);
   PolygonSoup soup;
