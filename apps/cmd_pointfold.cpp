@@ -207,7 +207,18 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
                       {"prism_geometries", result.prism_geometries},
                       {"geometry_cache_generations", result.cache_generations},
                       {"geometry_cache_peak_entries", result.peak_cache_entries},
-                      {"resident_mib_after_phase_one", result.resident_mib_after_phase_one}};
+                      {"resident_mib_after_phase_one", result.resident_mib_after_phase_one},
+                      {"cells_visited", result.cells_visited},
+                      {"phase_two_expansions", result.expansions},
+                      {"octant_tests", result.octant_tests},
+                      {"candidate_trihedra", result.candidate_trihedra},
+                      {"p3p_solves", result.p3p_solves}};
+  json rounds = json::array();
+  for (const auto& r : result.rounds)
+    rounds.push_back({{"covered", r.covered}, {"cells_visited", r.cells_visited}, {"expansions", r.expansions},
+                      {"octant_tests", r.octant_tests}, {"prism_geometries", r.prism_geometries},
+                      {"p3p_solves", r.p3p_solves}, {"seconds", r.seconds}});
+  report["result"]["search_rounds"] = rounds;
   report["verification"] = {{"max_apex_angle_error_rad", worst_angle},
                             {"valid_elements", verified},
                             {"invalid_elements_of_empty_volumes", invalid},
@@ -217,7 +228,10 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
                                             (ro.validity.isf ? ", ISF" : "")}};
   report["timings"] = {{"validity_volumes_s", result.seconds_volumes},
                        {"phase_one_s", result.seconds_phase_one},
-                       {"phase_two_s", result.seconds_phase_two}};
+                       {"phase_two_s", result.seconds_phase_two},
+                       {"phase_two_candidates_s", result.seconds_candidates},
+                       {"phase_two_expansions_s", result.seconds_expansions},
+                       {"leftover_pass_s", result.seconds_leftovers}};
   std::ostringstream line;
   line << "facet pointfold: " << result.elements.size() << " elements, " << result.dies.size() << " dies (" << singletons
        << " of one triangle, " << custom << " custom), gain " << std::setprecision(3) << 100 * result.gain << "%; wrote " << o.output_dir;

@@ -186,38 +186,90 @@ bool overlaps(const AnglePrism& p, const Vec3& lo_in, const Vec3& hi_in) {
 }
 
 std::uint8_t overlaps_octants(const AnglePrism& p, const std::array<Vec3, 8>& lo_in, const std::array<Vec3, 8>& hi_in) {
+  return octant_mask(p.corners, p.margin, lo_in, hi_in);
+}
+
+namespace {
+
+/// Signed volume (x6) of the tetrahedron (a, b, c, d).
+double orient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) { return (b - a).cross(c - a).dot(d - a); }
+
+}  // namespace
+
+std::uint8_t octant_mask(const std::array<Vec3, 6>& corners, double margin, const std::array<Vec3, 8>& lo_in,
+                         const std::array<Vec3, 8>& hi_in) {
+  Vec3 plo = corners[0], phi = corners[0];
+  for (const auto& c : corners) {
+    plo = plo.cwiseMin(c);
+    phi = phi.cwiseMax(c);
+  }
+  plo -= Vec3::Constant(margin);
+  phi += Vec3::Constant(margin);
   std::uint8_t mask = 0;
   for (int c = 0; c < 8; ++c) {
     bool in = true;
-    for (int d = 0; d < 3 && in; ++d) in = !(p.hi[d] < lo_in[c][d] || p.lo[d] > hi_in[c][d]);
+    for (int d = 0; d < 3 && in; ++d) in = !(phi[d] < lo_in[c][d] || plo[d] > hi_in[c][d]);
     if (in) mask |= static_cast<std::uint8_t>(1u << c);
   }
   if (!mask) return 0;
-  // The same axes as overlaps(), projections of the hull shared by the eight boxes.
-  std::array<Vec3, 8> centre;
-  for (int c = 0; c < 8; ++c) centre[c] = 0.5 * (lo_in[c] + hi_in[c]);
-  const Vec3 half = 0.5 * (hi_in[0] - lo_in[0]) + Vec3::Constant(p.margin);
-  auto test_axis = [&](const Vec3& n, double pmin, double pmax) {
-    const double r = half.dot(n.cwiseAbs());
-    for (int c = 0; c < 8; ++c) {
-      if (!(mask & (1u << c))) continue;
-      const double cc = n.dot(centre[c]);
-      const double slack = 1e-12 * (std::abs(cc) + r + std::abs(pmin) + std::abs(pmax));
-      if (pmin > cc + r + slack || pmax < cc - r - slack) mask &= static_cast<std::uint8_t>(~(1u << c));
-    }
-  };
-  for (int t = 0; t < 20 && mask; ++t) test_axis(p.normals[t], p.pmin[t], p.pmax[t]);
-  for (int a = 0; a < 6 && mask; ++a)
-    for (int b = a + 1; b < 6 && mask; ++b) {
-      const Vec3 e = p.corners[b] - p.corners[a];
-      for (int d = 0; d < 3 && mask; ++d) {
-        const Vec3 axis = cross_unit(e, d);
-        double pmin, pmax;
-        project(p.corners, axis, pmin, pmax);
-        test_axis(axis, pmin, pmax);
+  // Exact accepts first (they decide most octants without any separating axis): an octant
+  // holding a hull corner (box dilated by the margin), or whose centre lies in one of three
+  // tetrahedra of the corners (inside the hull), meets the dilated hull.
+  std::uint8_t sure = 0;
+  for (int c = 0; c < 8; ++c) {
+    if (!(mask & (1u << c))) continue;
+    for (int k = 0; k < 6; ++k) {
+      bool in = true;
+      for (int d = 0; d < 3 && in; ++d) in = corners[k][d] >= lo_in[c][d] - margin && corners[k][d] <= hi_in[c][d] + margin;
+      if (in) {
+        sure |= static_cast<std::uint8_t>(1u << c);
+        break;
       }
     }
-  return mask;
+  }
+  if (sure == mask) return mask;
+  static constexpr int kTetra[3][4] = {{0, 1, 2, 3}, {1, 2, 3, 4}, {2, 3, 4, 5}};
+  for (const auto& t : kTetra) {
+    const Vec3 &a = corners[t[0]], &b = corners[t[1]], &cc = corners[t[2]], &d = corners[t[3]];
+    const double volume = orient(a, b, cc, d);
+    if (volume == 0) continue;
+    for (int c = 0; c < 8; ++c) {
+      if (!(mask & ~sure & (1u << c))) continue;
+      const Vec3 q = 0.5 * (lo_in[c] + hi_in[c]);
+      // q inside iff each sub-volume, q replacing one vertex, has the sign of the whole.
+      const double s[4] = {orient(q, b, cc, d), orient(a, q, cc, d), orient(a, b, q, d), orient(a, b, cc, q)};
+      bool inside = true;
+      for (double v : s) inside &= volume > 0 ? v >= 0 : v <= 0;
+      if (inside) sure |= static_cast<std::uint8_t>(1u << c);
+    }
+  }
+  std::uint8_t open = mask & ~sure;
+  if (!open) return mask;
+  // Separating axis theorem on the undecided octants: the same axes as overlaps() (normals
+  // of every corner triple, hull edges x box axes), each hull projection computed once.
+  std::array<Vec3, 8> centre;
+  for (int c = 0; c < 8; ++c) centre[c] = 0.5 * (lo_in[c] + hi_in[c]);
+  const Vec3 half = 0.5 * (hi_in[0] - lo_in[0]) + Vec3::Constant(margin);
+  auto test_axis = [&](const Vec3& n) {
+    double pmin, pmax;
+    project(corners, n, pmin, pmax);
+    const double r = half.dot(n.cwiseAbs());
+    for (int c = 0; c < 8; ++c) {
+      if (!(open & (1u << c))) continue;
+      const double cc = n.dot(centre[c]);
+      const double slack = 1e-12 * (std::abs(cc) + r + std::abs(pmin) + std::abs(pmax));
+      if (pmin > cc + r + slack || pmax < cc - r - slack) open &= static_cast<std::uint8_t>(~(1u << c));
+    }
+  };
+  for (int a = 0; a < 6 && open; ++a)
+    for (int b = a + 1; b < 6 && open; ++b)
+      for (int c = b + 1; c < 6 && open; ++c) test_axis((corners[b] - corners[a]).cross(corners[c] - corners[a]));
+  for (int a = 0; a < 6 && open; ++a)
+    for (int b = a + 1; b < 6 && open; ++b) {
+      const Vec3 e = corners[b] - corners[a];
+      for (int d = 0; d < 3 && open; ++d) test_axis(cross_unit(e, d));
+    }
+  return sure | open;
 }
 
 }  // namespace facet::pointfold

@@ -165,6 +165,13 @@ class Rationalizer {
     result.prism_geometries = geometry_calls_;
     result.cache_generations = cache_generations_;
     result.peak_cache_entries = std::max<std::uint64_t>(peak_cache_entries_, cache_.size());
+    result.cells_visited = cells_visited_;
+    result.expansions = expansions_;
+    result.octant_tests = octant_tests_;
+    result.candidate_trihedra = candidate_trihedra_;
+    result.p3p_solves = p3p_solves_;
+    result.seconds_candidates = seconds_candidates_;
+    result.seconds_expansions = seconds_expansions_;
     return result;
   }
 
@@ -307,13 +314,36 @@ class Rationalizer {
     return 0.5 * (lo + hi);
   }
 
-  int count_triangles(const std::vector<PrismRef>& prisms) const {
-    std::vector<int> faces;
-    faces.reserve(prisms.size());
-    for (const auto& p : prisms) faces.push_back(parachutes_[p.parachute].face);
-    std::sort(faces.begin(), faces.end());
-    return static_cast<int>(std::unique(faces.begin(), faces.end()) - faces.begin());
+  /// Per-thread marks for counting distinct faces or parachutes in O(#prisms), without sorting:
+  /// a slot holds the epoch of the last call that saw it.
+  struct Marks {
+    std::vector<std::uint32_t> slot;
+    std::uint32_t epoch = 0;
+    void begin(std::size_t n) {
+      if (slot.size() != n) slot.assign(n, 0), epoch = 0;
+      if (++epoch == 0) std::fill(slot.begin(), slot.end(), 0), epoch = 1;
+    }
+    bool first(std::size_t k) { return slot[k] != epoch ? (slot[k] = epoch, true) : false; }
+  };
+  static Marks& face_marks() {
+    thread_local Marks m;
+    return m;
   }
+
+  /// Distinct faces among `prisms` (only uncovered ones if `uncovered_only`).
+  int distinct_faces(const std::vector<PrismRef>& prisms, bool uncovered_only) const {
+    Marks& marks = face_marks();
+    marks.begin(volumes_.size());
+    int count = 0;
+    for (const auto& p : prisms) {
+      const int f = parachutes_[p.parachute].face;
+      if (uncovered_only && covered_[f]) continue;
+      count += marks.first(f);
+    }
+    return count;
+  }
+
+  int count_triangles(const std::vector<PrismRef>& prisms) const { return distinct_faces(prisms, false); }
 
   /// The 8 children of `cell` with their associated (refined) prisms; children with fewer
   /// than two distinct triangles are dropped (a single triangle is always coverable alone).
@@ -373,7 +403,10 @@ class Rationalizer {
         for (int d = 0; d < 3 && in; ++d) in = !(g.hi[d] < lo[c][d] || g.lo[d] > hi[c][d]);
         any = in;
       }
-      if (any) mask[i] = overlaps_octants(enclosure_from_corners(g.corners, g.margin), lo, hi);
+      if (any) {
+        mask[i] = octant_mask(g.corners, g.margin, lo, hi);
+        octant_tests_.fetch_add(1, std::memory_order_relaxed);
+      }
     };
     constexpr std::size_t kChunk = 1 << 15;
     std::vector<CachedPrism> computed;
@@ -435,16 +468,7 @@ class Rationalizer {
   }
 
   /// Distinct uncovered faces among the node's prisms: #parachutes(C) of Figure 7.7.
-  int uncovered_triangles(const Cell& cell) const {
-    std::vector<int> faces;
-    faces.reserve(cell.prisms.size());
-    for (const auto& p : cell.prisms) {
-      const int f = parachutes_[p.parachute].face;
-      if (!covered_[f]) faces.push_back(f);
-    }
-    std::sort(faces.begin(), faces.end());
-    return static_cast<int>(std::unique(faces.begin(), faces.end()) - faces.begin());
-  }
+  int uncovered_triangles(const Cell& cell) const { return distinct_faces(cell.prisms, true); }
 
   /// Phase I (Section 7.3): breadth-first expansion, level by level in parallel, until the
   /// memory budget would be exceeded or the phase-I level is reached.
@@ -517,14 +541,14 @@ class Rationalizer {
   /// pyramid with apex angles `trihedron` (P3P, Section 7.4, then valid(T, a)).
   /// Distinct (face, parachute) pairs of the uncovered faces of a cell, grouped by face.
   std::vector<std::pair<int, int>> covering_pairs(const Cell& cell) const {
+    thread_local Marks marks;
+    marks.begin(parachutes_.size());
     std::vector<std::pair<int, int>> pairs;
-    pairs.reserve(cell.prisms.size());
     for (const auto& p : cell.prisms) {
       const Parachute& para = parachutes_[p.parachute];
-      if (!covered_[para.face]) pairs.emplace_back(para.face, static_cast<int>(p.parachute));
+      if (!covered_[para.face] && marks.first(p.parachute)) pairs.emplace_back(para.face, static_cast<int>(p.parachute));
     }
     std::sort(pairs.begin(), pairs.end());
-    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
     return pairs;
   }
 
@@ -535,6 +559,7 @@ class Rationalizer {
       const int face = pairs[k].first;
       if (!covered.empty() && covered.back().face == face) continue;  // already covered here
       const Parachute& para = parachutes_[pairs[k].second];
+      p3p_solves_.fetch_add(1, std::memory_order_relaxed);
       for (const Vec3& apex : reconstruct_apexes(para.ordered_base, trihedron)) {
         if (volumes_[face].valid(apex)) {
           Element e;
@@ -578,6 +603,7 @@ class Rationalizer {
     // Candidates in parallel (on large cells), chosen in candidate order: the same result for
     // any thread count.
     const auto pairs = covering_pairs(cell);
+    candidate_trihedra_ += candidates.size();
     std::vector<std::vector<Element>> covers(candidates.size());
 #pragma omp parallel for schedule(dynamic, 1) if (candidates.size() > 1 && pairs.size() > 128)
     for (long k = 0; k < static_cast<long>(candidates.size()); ++k) covers[k] = validly_covered(pairs, candidates[k]);
@@ -605,11 +631,19 @@ class Rationalizer {
         best.stale_visits >= options_.search_budget * (best.bound >= 2 ? 1 : kNoCoverFactor))
       return;
     ++best.stale_visits;
+    ++cells_visited_;
     deepest = std::max(deepest, node.cell.level);
+    Stopwatch clock;
     evaluate_candidates(node.cell, best);
+    seconds_candidates_ += clock.seconds();
     if (node.cell.level >= options_.max_level) return;
     const bool keep = keep_expansions();
-    if (!node.expanded) expand(node);
+    if (!node.expanded) {
+      clock.restart();
+      expand(node);
+      seconds_expansions_ += clock.seconds();
+      ++expansions_;
+    }
     std::vector<std::pair<int, Node*>> order;
     for (auto& c : node.children) order.emplace_back(uncovered_triangles(c->cell), c.get());
     std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -630,7 +664,17 @@ class Rationalizer {
     while (true) {
       Cover best;
       int deepest = 0;
+      Stopwatch clock;
+      RationalizeResult::Round round{0, cells_visited_, expansions_, octant_tests_, geometry_calls_, p3p_solves_, 0};
       depth_traverse(*root_, best, deepest);
+      round.covered = static_cast<int>(best.elements.size());
+      round.cells_visited = cells_visited_ - round.cells_visited;
+      round.expansions = expansions_ - round.expansions;
+      round.octant_tests = octant_tests_ - round.octant_tests;
+      round.prism_geometries = geometry_calls_ - round.prism_geometries;
+      round.p3p_solves = p3p_solves_ - round.p3p_solves;
+      round.seconds = clock.seconds();
+      result.rounds.push_back(round);
       result.deepest_level = std::max(result.deepest_level, deepest);
       result.peak_associations = std::max<std::uint64_t>(result.peak_associations, stored_associations_);
       ++result.greedy_rounds;
@@ -640,6 +684,7 @@ class Rationalizer {
     // The octree search found no further shared cover (it stops after its effort cap, and
     // conservative parachutes may overlap where no common trihedron is valid): the leftover
     // triangles are few, so pair them directly, greedily, over sampled valid trihedra.
+    Stopwatch clock;
     while (true) {
       Cover best = leftover_cover();
       if (best.bound < 2) break;
@@ -647,6 +692,7 @@ class Rationalizer {
       ++result.leftover_dies;
       add_die(result, best, done);
     }
+    result.seconds_leftovers = clock.seconds();
   }
 
   /// Makes the die of a cover and marks its triangles covered.
@@ -782,6 +828,11 @@ class Rationalizer {
     stored_nodes_ -= std::min<std::uint64_t>(stored_nodes_, 1);
   }
   mutable std::atomic<std::uint64_t> geometry_calls_{0};
+  // Profiling counters (Section 7.3 work measures; no influence on the result).
+  mutable std::atomic<std::uint64_t> octant_tests_{0}, p3p_solves_{0};
+  std::uint64_t cells_visited_ = 0, expansions_ = 0;
+  mutable std::uint64_t candidate_trihedra_ = 0;
+  double seconds_candidates_ = 0, seconds_expansions_ = 0;
 
  public:
   std::uint64_t geometry_calls() const { return geometry_calls_; }

@@ -65,4 +65,10 @@ bool overlaps(const AnglePrism& p, const Vec3& lo, const Vec3& hi);
 /// computed once for all eight boxes, and the box axes (the first test) only need the halves.
 std::uint8_t overlaps_octants(const AnglePrism& p, const std::array<Vec3, 8>& lo, const std::array<Vec3, 8>& hi);
 
+/// The same mask from the hull corners and margin alone (no precomputed axes): octants holding
+/// a corner, or whose centre lies in a tetrahedron of the corners, are accepted without a
+/// separating axis; the separating axes of the rest are built only when needed.
+std::uint8_t octant_mask(const std::array<Vec3, 6>& corners, double margin, const std::array<Vec3, 8>& lo,
+                         const std::array<Vec3, 8>& hi);
+
 }  // namespace facet::pointfold

@@ -72,6 +72,22 @@ struct RationalizeResult {
   std::uint64_t cache_generations = 0; ///< times the full geometry cache was cleared
   std::uint64_t peak_cache_entries = 0;
   double resident_mib_after_phase_one = 0;  ///< measured resident set when phase II starts
+  /// Phase II work counters (profiling; they do not affect the result).
+  std::uint64_t cells_visited = 0;      ///< depth-first visits (evaluated cells), all rounds
+  std::uint64_t expansions = 0;         ///< cells refined into their children in phase II
+  std::uint64_t octant_tests = 0;       ///< sub-prism x 8-octant SAT tests (phase I and II)
+  std::uint64_t candidate_trihedra = 0; ///< trihedra evaluated against a cell's triangles
+  std::uint64_t p3p_solves = 0;         ///< P3P reconstructions (octree search and leftover pass)
+  double seconds_candidates = 0;        ///< phase II wall time in candidate evaluation (P3P, valid)
+  double seconds_expansions = 0;        ///< phase II wall time refining cells (enclosures, SAT)
+  double seconds_leftovers = 0;         ///< wall time of the leftover pass
+  /// Per greedy round of the octree search: the die's size and the round's work.
+  struct Round {
+    int covered = 0;  ///< triangles of the die found (0 or 1: the search found no shared cover)
+    std::uint64_t cells_visited = 0, expansions = 0, octant_tests = 0, prism_geometries = 0, p3p_solves = 0;
+    double seconds = 0;
+  };
+  std::vector<Round> rounds;
   double seconds_volumes = 0, seconds_phase_one = 0, seconds_phase_two = 0;
 };
 
