@@ -100,6 +100,30 @@ TEST(Parachute, EnclosuresAreConservative) {
   EXPECT_GT(checked, 10000);
 }
 
+TEST(Parachute, FastAngleMatchesAtan2) {
+  // The enclosures' atan2 replacement, against std::atan2 over all quadrants of y >= 0 and
+  // ratios from 1e-12 to 1e12 (and the reduction thresholds 0.66 and 1).
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-12, 12), s(0.1, 10);
+  double worst = 0;
+  auto check = [&](double y, double x) {
+    const double e = std::abs(angle_from_sin_cos(y, x) - std::atan2(y, x));
+    worst = std::max(worst, e);
+    ASSERT_LE(e, 1e-15) << y << ' ' << x;
+  };
+  for (int k = 0; k < 200000; ++k) {
+    const double r = s(rng), y = r * std::pow(10.0, u(rng)), x = (k % 2 ? -1 : 1) * r;
+    check(y, x);
+    check(x < 0 ? -x : x, y * (k % 3 ? 1 : -1));
+  }
+  for (double t : {0.0, 0.66, 0.66 + 1e-15, 1.0, 1.0 / 0.66}) {
+    check(t, 1.0);
+    check(t, -1.0);
+  }
+  check(1.0, 0.0);
+  EXPECT_GT(worst, 0.0);  // it is an approximation: the check above is not vacuous
+}
+
 TEST(Parachute, SeparatingAxisTestHasNoFalseNegatives) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);

@@ -50,6 +50,11 @@ struct AnglePrism {
 /// separating-axis candidates (what angle_prism() does after computing corners and margin).
 AnglePrism enclosure_from_corners(const std::array<Vec3, 6>& corners, double margin);
 
+/// atan2(y, x) for y >= 0 (an angle in [0, pi] from its scaled sine and cosine), by a rational
+/// approximation (Cephes atan) within a few ulp of std::atan2 and about 3x faster; the
+/// enclosures use it (their margin absorbs the difference, see angle_prism).
+double angle_from_sin_cos(double y, double x);
+
 /// Enclosure of alpha_ordering(sub-prism) for sub-triangle (level, index) of `prism`.
 AnglePrism angle_prism(const PrismVolume& prism, const BaseTriangle& ordered_base, int level,
                        std::uint32_t index);
