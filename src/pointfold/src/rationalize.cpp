@@ -365,6 +365,9 @@ class Rationalizer {
     std::vector<char> fresh;  // a new child (its CC/ISF activity still to check)
     subs.reserve(cell.prisms.size() * 4);
     for (const auto& p : cell.prisms) {
+      // Covered triangles never count again (Fig. 7.7 counts uncovered parachutes only), so
+      // their prisms are not refined: later rounds only refine what can still be covered.
+      if (covered_[parachutes_[p.parachute].face]) continue;
       if (p.level < options_.prism_level) {
         const auto idx = subtriangle_children(p.level, p.index);
         for (int s = 0; s < 4; ++s) {
@@ -465,6 +468,17 @@ class Rationalizer {
       node.children.push_back(std::move(child));
     }
     node.expanded = true;
+  }
+
+  /// Removes the prisms of covered triangles from a kept cell (they never count again): later
+  /// rounds neither scan nor refine them, and the kept octree shrinks as triangles are covered.
+  void drop_covered(Cell& cell, int uncovered) {
+    if (uncovered == cell.triangles) return;
+    const std::size_t before = cell.prisms.size();
+    std::erase_if(cell.prisms, [&](const PrismRef& p) { return covered_[parachutes_[p.parachute].face] != 0; });
+    cell.prisms.shrink_to_fit();
+    cell.triangles = uncovered;
+    stored_associations_ -= std::min<std::uint64_t>(stored_associations_, before - cell.prisms.size());
   }
 
   /// Distinct uncovered faces among the node's prisms: #parachutes(C) of Figure 7.7.
@@ -632,6 +646,7 @@ class Rationalizer {
       return;
     ++best.stale_visits;
     ++cells_visited_;
+    drop_covered(node.cell, count_here);
     deepest = std::max(deepest, node.cell.level);
     Stopwatch clock;
     evaluate_candidates(node.cell, best);
