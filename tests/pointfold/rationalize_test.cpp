@@ -361,3 +361,41 @@ TEST(Rationalize, LeftoverTrianglesShareNoSampledTrihedron) {
   }
   EXPECT_EQ(pairable, 0) << "dies of one triangle that could have shared a die";
 }
+
+TEST(Rationalize, LeftoverPassCoversAreVerifiedAndNoWorse) {
+  // The leftover pass evaluates its candidate trihedra once and then only removes covered
+  // triangles from their sets (a triangle's validity under a trihedron does not depend on the
+  // others). On cases where the octree search (effort cap 1) leaves pairable triangles (CP+CC
+  // on a 6-row roof, CP on an 8-row roof): every element is re-verified here, the pass found
+  // shared dies, and the result needs no more dies than the per-round re-evaluation of the
+  // candidates did before (19 and 12 dies, with 2 leftover dies each).
+  struct Case {
+    int rows;
+    double radius;
+    std::size_t previous_dies;
+  };
+  for (const Case c : {Case{6, 0.03, 19}, Case{8, -1, 12}}) {
+    const PolyMesh roof = generate::shell_roof(c.rows);
+    RationalizeOptions o = small_options(roof, 4, 9, 3);
+    if (c.radius > 0) o.validity.centricity_radius = c.radius * mean_edge_length(roof);
+    o.search_budget = 1;
+    const auto r = rationalize(roof, o, Progress::none());
+    const auto volumes = validity_volumes(roof, o.validity);
+    std::vector<int> seen(roof.n_faces(), 0);
+    for (std::size_t d = 0; d < r.dies.size(); ++d)
+      for (int f : r.dies[d].elements) {
+        ++seen[f];
+        const Element& e = r.elements[f];
+        ASSERT_EQ(e.die, static_cast<int>(d));
+        EXPECT_EQ(e.valid, volumes[f].valid(e.apex)) << "face " << f;
+        if (!r.dies[d].custom) {
+          EXPECT_TRUE(volumes[f].valid(e.apex)) << "face " << f;
+        }
+        const auto angles = apex_angles(volumes[f].base.rotated(e.ordering), e.apex);
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(angles[k], r.dies[d].angles[k], 1e-9) << "face " << f;
+      }
+    for (int k : seen) EXPECT_EQ(k, 1);
+    EXPECT_GE(r.leftover_dies, 1) << c.rows << " rows: the case must exercise the leftover pass";
+    EXPECT_LE(r.dies.size(), c.previous_dies) << c.rows << " rows";
+  }
+}

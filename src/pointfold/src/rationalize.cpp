@@ -700,13 +700,7 @@ class Rationalizer {
     // conservative parachutes may overlap where no common trihedron is valid): the leftover
     // triangles are few, so pair them directly, greedily, over sampled valid trihedra.
     Stopwatch clock;
-    while (true) {
-      Cover best = leftover_cover();
-      if (best.bound < 2) break;
-      ++result.greedy_rounds;
-      ++result.leftover_dies;
-      add_die(result, best, done);
-    }
+    leftover_pass(result, done);
     result.seconds_leftovers = clock.seconds();
   }
 
@@ -729,16 +723,18 @@ class Rationalizer {
                   " triangles covered");
   }
 
-  /// The best cover of at least two of the uncovered triangles among candidate trihedra taken
-  /// from valid apexes of their VVs (the central one and up to K strided grid samples each,
-  /// K = 4096 / #uncovered in 2..32), each validated exactly (P3P, valid). Candidates are
-  /// evaluated in parallel and chosen in order, so any thread count gives the same die.
-  Cover leftover_cover() const {
-    Cover best;
+  /// Greedy set cover of the uncovered triangles over candidate trihedra taken from valid
+  /// apexes of their VVs (the central one and up to K strided grid samples each, K = 4096 /
+  /// #uncovered in 2..32), each validated exactly (P3P, valid) once: a triangle's validity under
+  /// a trihedron does not depend on the other triangles, so later rounds only drop covered
+  /// triangles from the sets (no re-evaluation; the pass costs one evaluation of the candidates
+  /// plus the set sizes per round). Candidates are evaluated in parallel and chosen in order
+  /// (ties to the first), so any thread count gives the same dies.
+  void leftover_pass(RationalizeResult& result, std::size_t& done) {
     std::vector<int> left;
     for (std::size_t f = 0; f < volumes_.size(); ++f)
       if (!covered_[f] && has_central_apex_[f]) left.push_back(static_cast<int>(f));
-    if (left.size() < 2) return best;
+    if (left.size() < 2) return;
     const std::size_t per_face = std::clamp<std::size_t>(4096 / left.size(), 2, 32);
     std::vector<std::pair<int, int>> pairs;
     std::vector<AngleTriplet> candidates;
@@ -755,14 +751,23 @@ class Rationalizer {
     std::vector<std::vector<Element>> covers(candidates.size());
 #pragma omp parallel for schedule(dynamic, 4)
     for (long k = 0; k < static_cast<long>(candidates.size()); ++k) covers[k] = validly_covered(pairs, candidates[k]);
-    for (std::size_t k = 0; k < candidates.size(); ++k) {
-      if (static_cast<int>(covers[k].size()) > best.bound) {
-        best.bound = static_cast<int>(covers[k].size());
-        best.trihedron = candidates[k];
-        best.elements = std::move(covers[k]);
+    while (true) {
+      int best = -1, best_size = 1;
+      for (std::size_t k = 0; k < covers.size(); ++k) {
+        int size = 0;
+        for (const auto& e : covers[k]) size += !covered_[e.face];
+        if (size > best_size) best_size = size, best = static_cast<int>(k);
       }
+      if (best < 0) break;
+      Cover cover;
+      cover.bound = best_size;
+      cover.trihedron = candidates[best];
+      for (const auto& e : covers[best])
+        if (!covered_[e.face]) cover.elements.push_back(e);
+      ++result.greedy_rounds;
+      ++result.leftover_dies;
+      add_die(result, cover, done);
     }
-    return best;
   }
 
   /// Triangles no shared die covers get their own die: a valid apex of their VV
