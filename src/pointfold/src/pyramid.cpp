@@ -51,18 +51,27 @@ std::vector<double> real_roots_quartic(const std::array<double, 5>& c) {
   int degree = 4;
   while (degree > 0 && std::abs(c[degree]) <= 1e-14 * scale) --degree;
   if (degree == 0) return {};
-  Eigen::VectorXd coefficients(degree + 1);
+  std::array<double, 5> coefficients{};
   for (int k = 0; k <= degree; ++k) coefficients[k] = c[k] / scale;
   std::vector<double> roots;
-  if (degree == 1) {
-    roots.push_back(-coefficients[0] / coefficients[1]);
-  } else {
-    Eigen::PolynomialSolver<double, Eigen::Dynamic> solver(coefficients);
+  roots.reserve(degree);
+  // Keep near-real roots: double roots come out as pairs with a small imaginary part.
+  auto keep = [&](const auto& solver) {
     for (int k = 0; k < solver.roots().size(); ++k) {
       const auto z = solver.roots()[k];
-      // Keep near-real roots: double roots come out as pairs with a small imaginary part.
       if (std::abs(z.imag()) <= 1e-6 * std::max(1.0, std::abs(z.real()))) roots.push_back(z.real());
     }
+  };
+  if (degree == 1) {
+    roots.push_back(-coefficients[0] / coefficients[1]);
+  } else if (degree == 4) {
+    // The usual case (Grunert's quartic): the fixed-size solver needs no heap allocation.
+    const Eigen::Matrix<double, 5, 1> poly(coefficients.data());
+    keep(Eigen::PolynomialSolver<double, 4>(poly));
+  } else {
+    Eigen::VectorXd poly(degree + 1);
+    for (int k = 0; k <= degree; ++k) poly[k] = coefficients[k];
+    keep(Eigen::PolynomialSolver<double, Eigen::Dynamic>(poly));
   }
   auto eval = [&](double x, double& derivative) {
     double p = 0, dp = 0;
