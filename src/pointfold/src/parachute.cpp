@@ -81,29 +81,6 @@ PrismVolume prism_volume(const ValidityVolume& vv) {
   return p;
 }
 
-double angle_from_sin_cos(double y, double x) {
-  // Cephes atan (rational approximation on |t| <= 0.66 after reduction), folded to [0, pi]:
-  // t = min/max of |x| and y in [0, 1]; t > 0.66 reduced by atan t = pi/4 + atan((t-1)/(t+1)).
-  const double ax = std::abs(x);
-  const bool swap = y > ax;
-  const double num = swap ? ax : y, den = swap ? y : ax;
-  if (den == 0) return 0.0;  // degenerate (both zero)
-  double t = num / den, offset = 0;
-  if (t > 0.66) {
-    offset = M_PI_4;
-    t = (t - 1) / (t + 1);
-  }
-  const double z = t * t;
-  const double p = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
-                    1.228866684490136173410e2) * z - 6.485021904942025371773e1;
-  const double q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
-                    4.853903996359136964868e2) * z + 1.945506571482613964425e2;
-  double a = offset + (t + t * z * p / q);
-  if (swap) a = M_PI_2 - a;
-  if (x < 0) a = M_PI - a;
-  return a;
-}
-
 namespace {
 
 /// apex_angles() with angle_from_sin_cos() instead of std::atan2 (the enclosures' hot spot).
@@ -120,7 +97,8 @@ Vec3 fast_apex_angles(const BaseTriangle& t, const Vec3& a) {
 
 }  // namespace
 
-AnglePrism angle_prism(const PrismVolume& prism, const BaseTriangle& base, int level, std::uint32_t index) {
+void angle_prism_hull(const PrismVolume& prism, const BaseTriangle& base, int level, std::uint32_t index,
+                      std::array<Vec3, 6>& image, double& margin) {
   const auto lambda = subtriangle_barycentric(level, index);
   std::array<Vec3, 6> corners;
   for (int k = 0; k < 3; ++k) {
@@ -131,7 +109,6 @@ AnglePrism angle_prism(const PrismVolume& prism, const BaseTriangle& base, int l
   for (const auto& c : corners) centre += c / 6.0;
   const Vec3 alpha_centre = fast_apex_angles(base, centre);
   const Eigen::Matrix3d jac = apex_angles_jacobian(base, centre);
-  std::array<Vec3, 6> image;
   for (int k = 0; k < 6; ++k) image[k] = alpha_centre + jac * (corners[k] - centre);
   // Remainder bound from samples: 3 heights x 10 barycentric points (corners, edge thirds, centre).
   double remainder = 0;
@@ -146,7 +123,14 @@ AnglePrism angle_prism(const PrismVolume& prism, const BaseTriangle& base, int l
         remainder = std::max(remainder, (fast_apex_angles(base, p) - linear).cwiseAbs().maxCoeff());
       }
   }
-  return enclosure_from_corners(image, 2 * remainder + 1e-12);
+  margin = 2 * remainder + 1e-12;
+}
+
+AnglePrism angle_prism(const PrismVolume& prism, const BaseTriangle& base, int level, std::uint32_t index) {
+  std::array<Vec3, 6> image;
+  double margin = 0;
+  angle_prism_hull(prism, base, level, index, image, margin);
+  return enclosure_from_corners(image, margin);
 }
 
 namespace {

@@ -253,11 +253,16 @@ class Rationalizer {
     CachedPrism c;
     c.active = !check_activity || active(p);
     if (!c.active) return c;
-    const AnglePrism g = geometry(p);
-    c.corners = g.corners;
-    c.margin = g.margin;
-    c.lo = g.lo;
-    c.hi = g.hi;
+    const Parachute& para = parachutes_[p.parachute];
+    ++geometry_calls_;
+    angle_prism_hull(prisms_[para.face], para.ordered_base, p.level, p.index, c.corners, c.margin);
+    c.lo = c.hi = c.corners[0];
+    for (const auto& q : c.corners) {
+      c.lo = c.lo.cwiseMin(q);
+      c.hi = c.hi.cwiseMax(q);
+    }
+    c.lo -= Vec3::Constant(c.margin);
+    c.hi += Vec3::Constant(c.margin);
     return c;
   }
 

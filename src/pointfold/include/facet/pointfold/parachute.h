@@ -3,6 +3,7 @@
 // a hierarchy of sub-prisms (1-to-4 splits of the VV's triangle, indexed row by row as in
 // Figure 7.6) whose images are enclosed conservatively, and the prism-cell overlap test.
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "facet/pointfold/pyramid.h"
@@ -53,11 +54,35 @@ AnglePrism enclosure_from_corners(const std::array<Vec3, 6>& corners, double mar
 /// atan2(y, x) for y >= 0 (an angle in [0, pi] from its scaled sine and cosine), by a rational
 /// approximation (Cephes atan) within a few ulp of std::atan2 and about 3x faster; the
 /// enclosures use it (their margin absorbs the difference, see angle_prism).
-double angle_from_sin_cos(double y, double x);
+inline double angle_from_sin_cos(double y, double x) {
+  // Cephes atan (rational approximation on |t| <= 0.66 after reduction), folded to [0, pi]:
+  // t = min/max of |x| and y in [0, 1]; t > 0.66 reduced by atan t = pi/4 + atan((t-1)/(t+1)).
+  const double ax = std::abs(x);
+  const bool swap = y > ax;
+  const double num = swap ? ax : y, den = swap ? y : ax;
+  if (den == 0) return 0.0;  // degenerate (both zero)
+  double t = num / den, offset = 0;
+  if (t > 0.66) {
+    offset = M_PI_4;
+    t = (t - 1) / (t + 1);
+  }
+  const double z = t * t;
+  const double p = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
+                    1.228866684490136173410e2) * z - 6.485021904942025371773e1;
+  const double q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
+                    4.853903996359136964868e2) * z + 1.945506571482613964425e2;
+  double a = offset + (t + t * z * p / q);
+  if (swap) a = M_PI_2 - a;
+  if (x < 0) a = M_PI - a;
+  return a;
+}
 
 /// Enclosure of alpha_ordering(sub-prism) for sub-triangle (level, index) of `prism`.
 AnglePrism angle_prism(const PrismVolume& prism, const BaseTriangle& ordered_base, int level,
                        std::uint32_t index);
+/// Only its hull corners and margin (what octant_mask() needs; no separating axes).
+void angle_prism_hull(const PrismVolume& prism, const BaseTriangle& ordered_base, int level, std::uint32_t index,
+                      std::array<Vec3, 6>& corners, double& margin);
 
 /// Whether the dilated hull of `p` meets the axis-aligned box [lo, hi], by the separating axis
 /// theorem for two convex polytopes (box normals, normals of every corner triple, and cross
