@@ -186,6 +186,69 @@ TEST(Parachute, OctantMaskAgreesWithTheSingleBoxTest) {
   EXPECT_GT(all, 10);
 }
 
+TEST(Parachute, FrustumOctantMaskAgreesWithTheSingleBoxTest) {
+  // Random frusta (a triangle and its image under a homothety, ratio 0.05..1.5, or a
+  // translation), mapped by a random affine map, against the general single-box SAT.
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int some = 0, none = 0, all = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    std::array<Vec3, 6> corners;
+    for (int k = 0; k < 3; ++k) corners[k] = Vec3(u(rng), u(rng), u(rng));
+    const Vec3 o(2 * u(rng), 2 * u(rng), 2 * u(rng)), shift(u(rng), u(rng), u(rng));
+    const double ratio = 0.05 + 1.45 * (u(rng) + 1) / 2;
+    for (int k = 0; k < 3; ++k) corners[k + 3] = trial % 5 == 0 ? Vec3(corners[k] + shift) : Vec3(o + ratio * (corners[k] - o));
+    Eigen::Matrix3d a;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) a(r, c) = (r == c) + 0.5 * u(rng);
+    for (auto& c : corners) c = 0.9 * (a * c);
+    const double margin = trial % 3 == 0 ? 0.0 : 0.02 * (u(rng) + 1);
+    const AnglePrism p = enclosure_from_corners(corners, margin);
+    const Vec3 corner(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
+    const double size = 0.05 + 0.5 * (u(rng) + 1) / 2;
+    std::array<Vec3, 8> lo, hi;
+    for (int c = 0; c < 8; ++c) {
+      lo[c] = corner + size * Vec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+      hi[c] = lo[c] + Vec3::Constant(size);
+    }
+    std::uint8_t expected = 0;
+    for (int c = 0; c < 8; ++c)
+      if (overlaps(p, lo[c], hi[c])) expected |= static_cast<std::uint8_t>(1u << c);
+    ASSERT_EQ(int(octant_mask_frustum(corners, margin, lo, hi)), int(expected)) << "trial " << trial;
+    none += expected == 0;
+    all += expected == 0xff;
+    some += expected != 0 && expected != 0xff;
+  }
+  EXPECT_GT(none, 100);
+  EXPECT_GT(some, 100);
+  EXPECT_GT(all, 10);
+}
+
+TEST(Parachute, SubPrismEnclosuresAreFrusta) {
+  // What octant_mask_frustum() relies on: the enclosure hull's end triangles have parallel
+  // corresponding edges (checked on real VVs, every ordering, several levels).
+  const PolyMesh roof = generate::shell_roof(4);
+  ValidityOptions o;
+  o.height = 0.2 * mean_edge_length(roof);
+  o.tolerance = 0.02 * o.height;
+  const auto volumes = validity_volumes(roof, o);
+  double worst = 0;
+  for (std::size_t f = 0; f < volumes.size(); f += 5) {
+    const PrismVolume prism = prism_volume(volumes[f]);
+    for (int ordering = 0; ordering < 3; ++ordering)
+      for (int level : {0, 2, 5, 7}) {
+        std::array<Vec3, 6> c;
+        double margin = 0;
+        angle_prism_hull(prism, volumes[f].base.rotated(ordering), level, (1u << (2 * level)) / 3, c, margin);
+        for (int k = 0; k < 3; ++k) {
+          const Vec3 b = c[(k + 1) % 3] - c[k], t = c[(k + 1) % 3 + 3] - c[k + 3];
+          worst = std::max(worst, b.cross(t).norm() / (b.norm() * t.norm()));
+        }
+      }
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
 TEST(Rationalize, SmallRoofIsCoveredByValidPyramidsOfFewDies) {
   const PolyMesh roof = generate::shell_roof(3);
   RationalizeOptions o = small_options(roof, 5, 10, 4);

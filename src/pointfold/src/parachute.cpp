@@ -217,8 +217,10 @@ double orient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) { retu
 
 }  // namespace
 
-std::uint8_t octant_mask(const std::array<Vec3, 6>& corners, double margin, const std::array<Vec3, 8>& lo_in,
-                         const std::array<Vec3, 8>& hi_in) {
+namespace {
+
+std::uint8_t octant_mask_impl(const std::array<Vec3, 6>& corners, double margin, const std::array<Vec3, 8>& lo_in,
+                              const std::array<Vec3, 8>& hi_in, bool frustum) {
   Vec3 plo = corners[0], phi = corners[0];
   for (const auto& c : corners) {
     plo = plo.cwiseMin(c);
@@ -282,6 +284,17 @@ std::uint8_t octant_mask(const std::array<Vec3, 6>& corners, double margin, cons
       if (pmin > cc + r + slack || pmax < cc - r - slack) open &= static_cast<std::uint8_t>(~(1u << c));
     }
   };
+  if (frustum) {
+    // The exact axis set of a frustum (parallel end triangles): its 4 face directions and its
+    // 6 edge directions x the box axes.
+    const std::array<Vec3, 6> e = {corners[1] - corners[0], corners[2] - corners[1], corners[0] - corners[2],
+                                   corners[3] - corners[0], corners[4] - corners[1], corners[5] - corners[2]};
+    test_axis(e[0].cross(e[1]));
+    for (int k = 0; k < 3 && open; ++k) test_axis(e[k].cross(e[k + 3]));
+    for (int k = 0; k < 6 && open; ++k)
+      for (int d = 0; d < 3 && open; ++d) test_axis(cross_unit(e[k], d));
+    return sure | open;
+  }
   for (int a = 0; a < 6 && open; ++a)
     for (int b = a + 1; b < 6 && open; ++b)
       for (int c = b + 1; c < 6 && open; ++c) test_axis((corners[b] - corners[a]).cross(corners[c] - corners[a]));
@@ -291,6 +304,18 @@ std::uint8_t octant_mask(const std::array<Vec3, 6>& corners, double margin, cons
       for (int d = 0; d < 3 && open; ++d) test_axis(cross_unit(e, d));
     }
   return sure | open;
+}
+
+}  // namespace
+
+std::uint8_t octant_mask(const std::array<Vec3, 6>& corners, double margin, const std::array<Vec3, 8>& lo,
+                         const std::array<Vec3, 8>& hi) {
+  return octant_mask_impl(corners, margin, lo, hi, false);
+}
+
+std::uint8_t octant_mask_frustum(const std::array<Vec3, 6>& corners, double margin, const std::array<Vec3, 8>& lo,
+                                 const std::array<Vec3, 8>& hi) {
+  return octant_mask_impl(corners, margin, lo, hi, true);
 }
 
 }  // namespace facet::pointfold

@@ -412,7 +412,7 @@ class Rationalizer {
         any = in;
       }
       if (any) {
-        mask[i] = octant_mask(g.corners, g.margin, lo, hi);
+        mask[i] = octant_mask_frustum(g.corners, g.margin, lo, hi);
         octant_tests_.fetch_add(1, std::memory_order_relaxed);
       }
     };

@@ -101,4 +101,11 @@ std::uint8_t overlaps_octants(const AnglePrism& p, const std::array<Vec3, 8>& lo
 std::uint8_t octant_mask(const std::array<Vec3, 6>& corners, double margin, const std::array<Vec3, 8>& lo,
                          const std::array<Vec3, 8>& hi);
 
+/// octant_mask() for a frustum: corners 0-2 and 3-5 are triangles with parallel corresponding
+/// edges (3-4 parallel to 0-1, ...), as every sub-prism enclosure is (the VV's cross-sections by
+/// the offset planes are homothetic, and the Jacobian map is affine). Its exact separating axes
+/// are 4 face normals and 6 edge directions x 3 box axes: 22 instead of 65.
+std::uint8_t octant_mask_frustum(const std::array<Vec3, 6>& corners, double margin, const std::array<Vec3, 8>& lo,
+                                 const std::array<Vec3, 8>& hi);
+
 }  // namespace facet::pointfold
