@@ -100,6 +100,30 @@ TEST(Parachute, EnclosuresAreConservative) {
   EXPECT_GT(checked, 10000);
 }
 
+TEST(Parachute, FastAngleMatchesAtan2) {
+  // The enclosures' atan2 replacement, against std::atan2 over all quadrants of y >= 0 and
+  // ratios from 1e-12 to 1e12 (and the reduction thresholds 0.66 and 1).
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-12, 12), s(0.1, 10);
+  double worst = 0;
+  auto check = [&](double y, double x) {
+    const double e = std::abs(angle_from_sin_cos(y, x) - std::atan2(y, x));
+    worst = std::max(worst, e);
+    ASSERT_LE(e, 1e-15) << y << ' ' << x;
+  };
+  for (int k = 0; k < 200000; ++k) {
+    const double r = s(rng), y = r * std::pow(10.0, u(rng)), x = (k % 2 ? -1 : 1) * r;
+    check(y, x);
+    check(x < 0 ? -x : x, y * (k % 3 ? 1 : -1));
+  }
+  for (double t : {0.0, 0.66, 0.66 + 1e-15, 1.0, 1.0 / 0.66}) {
+    check(t, 1.0);
+    check(t, -1.0);
+  }
+  check(1.0, 0.0);
+  EXPECT_GT(worst, 0.0);  // it is an approximation: the check above is not vacuous
+}
+
 TEST(Parachute, SeparatingAxisTestHasNoFalseNegatives) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -160,6 +184,69 @@ TEST(Parachute, OctantMaskAgreesWithTheSingleBoxTest) {
   EXPECT_GT(none, 100);
   EXPECT_GT(some, 100);
   EXPECT_GT(all, 10);
+}
+
+TEST(Parachute, FrustumOctantMaskAgreesWithTheSingleBoxTest) {
+  // Random frusta (a triangle and its image under a homothety, ratio 0.05..1.5, or a
+  // translation), mapped by a random affine map, against the general single-box SAT.
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int some = 0, none = 0, all = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    std::array<Vec3, 6> corners;
+    for (int k = 0; k < 3; ++k) corners[k] = Vec3(u(rng), u(rng), u(rng));
+    const Vec3 o(2 * u(rng), 2 * u(rng), 2 * u(rng)), shift(u(rng), u(rng), u(rng));
+    const double ratio = 0.05 + 1.45 * (u(rng) + 1) / 2;
+    for (int k = 0; k < 3; ++k) corners[k + 3] = trial % 5 == 0 ? Vec3(corners[k] + shift) : Vec3(o + ratio * (corners[k] - o));
+    Eigen::Matrix3d a;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) a(r, c) = (r == c) + 0.5 * u(rng);
+    for (auto& c : corners) c = 0.9 * (a * c);
+    const double margin = trial % 3 == 0 ? 0.0 : 0.02 * (u(rng) + 1);
+    const AnglePrism p = enclosure_from_corners(corners, margin);
+    const Vec3 corner(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
+    const double size = 0.05 + 0.5 * (u(rng) + 1) / 2;
+    std::array<Vec3, 8> lo, hi;
+    for (int c = 0; c < 8; ++c) {
+      lo[c] = corner + size * Vec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+      hi[c] = lo[c] + Vec3::Constant(size);
+    }
+    std::uint8_t expected = 0;
+    for (int c = 0; c < 8; ++c)
+      if (overlaps(p, lo[c], hi[c])) expected |= static_cast<std::uint8_t>(1u << c);
+    ASSERT_EQ(int(octant_mask_frustum(corners, margin, lo, hi)), int(expected)) << "trial " << trial;
+    none += expected == 0;
+    all += expected == 0xff;
+    some += expected != 0 && expected != 0xff;
+  }
+  EXPECT_GT(none, 100);
+  EXPECT_GT(some, 100);
+  EXPECT_GT(all, 10);
+}
+
+TEST(Parachute, SubPrismEnclosuresAreFrusta) {
+  // What octant_mask_frustum() relies on: the enclosure hull's end triangles have parallel
+  // corresponding edges (checked on real VVs, every ordering, several levels).
+  const PolyMesh roof = generate::shell_roof(4);
+  ValidityOptions o;
+  o.height = 0.2 * mean_edge_length(roof);
+  o.tolerance = 0.02 * o.height;
+  const auto volumes = validity_volumes(roof, o);
+  double worst = 0;
+  for (std::size_t f = 0; f < volumes.size(); f += 5) {
+    const PrismVolume prism = prism_volume(volumes[f]);
+    for (int ordering = 0; ordering < 3; ++ordering)
+      for (int level : {0, 2, 5, 7}) {
+        std::array<Vec3, 6> c;
+        double margin = 0;
+        angle_prism_hull(prism, volumes[f].base.rotated(ordering), level, (1u << (2 * level)) / 3, c, margin);
+        for (int k = 0; k < 3; ++k) {
+          const Vec3 b = c[(k + 1) % 3] - c[k], t = c[(k + 1) % 3 + 3] - c[k + 3];
+          worst = std::max(worst, b.cross(t).norm() / (b.norm() * t.norm()));
+        }
+      }
+  }
+  EXPECT_LT(worst, 1e-9);
 }
 
 TEST(Rationalize, SmallRoofIsCoveredByValidPyramidsOfFewDies) {
@@ -336,4 +423,42 @@ TEST(Rationalize, LeftoverTrianglesShareNoSampledTrihedron) {
     }
   }
   EXPECT_EQ(pairable, 0) << "dies of one triangle that could have shared a die";
+}
+
+TEST(Rationalize, LeftoverPassCoversAreVerifiedAndNoWorse) {
+  // The leftover pass evaluates its candidate trihedra once and then only removes covered
+  // triangles from their sets (a triangle's validity under a trihedron does not depend on the
+  // others). On cases where the octree search (effort cap 1) leaves pairable triangles (CP+CC
+  // on a 6-row roof, CP on an 8-row roof): every element is re-verified here, the pass found
+  // shared dies, and the result needs no more dies than the per-round re-evaluation of the
+  // candidates did before (19 and 12 dies, with 2 leftover dies each).
+  struct Case {
+    int rows;
+    double radius;
+    std::size_t previous_dies;
+  };
+  for (const Case c : {Case{6, 0.03, 19}, Case{8, -1, 12}}) {
+    const PolyMesh roof = generate::shell_roof(c.rows);
+    RationalizeOptions o = small_options(roof, 4, 9, 3);
+    if (c.radius > 0) o.validity.centricity_radius = c.radius * mean_edge_length(roof);
+    o.search_budget = 1;
+    const auto r = rationalize(roof, o, Progress::none());
+    const auto volumes = validity_volumes(roof, o.validity);
+    std::vector<int> seen(roof.n_faces(), 0);
+    for (std::size_t d = 0; d < r.dies.size(); ++d)
+      for (int f : r.dies[d].elements) {
+        ++seen[f];
+        const Element& e = r.elements[f];
+        ASSERT_EQ(e.die, static_cast<int>(d));
+        EXPECT_EQ(e.valid, volumes[f].valid(e.apex)) << "face " << f;
+        if (!r.dies[d].custom) {
+          EXPECT_TRUE(volumes[f].valid(e.apex)) << "face " << f;
+        }
+        const auto angles = apex_angles(volumes[f].base.rotated(e.ordering), e.apex);
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(angles[k], r.dies[d].angles[k], 1e-9) << "face " << f;
+      }
+    for (int k : seen) EXPECT_EQ(k, 1);
+    EXPECT_GE(r.leftover_dies, 1) << c.rows << " rows: the case must exercise the leftover pass";
+    EXPECT_LE(r.dies.size(), c.previous_dies) << c.rows << " rows";
+  }
 }
