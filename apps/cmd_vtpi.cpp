@@ -413,6 +413,7 @@ int run_dualize(DualizeCli& c, json& report) {
     report["solver"]["iterations_total"] = r.iterations;
     report["solver"]["w_fair_used"] = r.w_fair_used;
     report["solver"]["w_norm_used"] = r.w_norm_used;
+    for (const auto& [name, value] : r.ipopt_options) report["solver"]["ipopt_options"][name] = value;
     if (!r.first_failure.empty()) report["solver"]["first_solve_failed"] = r.first_failure;
     for (const auto& [name, value] : r.energies) report["energies"][name] = value;
   }

@@ -136,6 +136,14 @@ TEST(VtpiCli, SolverChoiceIsReported) {
   auto d = run_cli("dualize " + q(dir / "s.obj") + " -o " + q(dir / "d.obj") + " -q --report " + q(dir / "d.json"));
   ASSERT_EQ(d.exit_code, 0) << d.output;
   EXPECT_EQ(read_json(dir / "d.json")["solver"]["method"], "ipopt");
+  // Its MUMPS defaults are reported, and --ipopt overrides them.
+  EXPECT_EQ(read_json(dir / "d.json")["solver"]["ipopt_options"]["mumps_pivot_order"], "0");
+  d = run_cli("dualize " + q(dir / "s.obj") + " -o " + q(dir / "d2.obj") +
+              " -q --ipopt mumps_pivot_order=5 --report " + q(dir / "d2.json"));
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  const auto d2 = read_json(dir / "d2.json");
+  EXPECT_EQ(d2["solver"]["ipopt_options"]["mumps_pivot_order"], "5");
+  EXPECT_EQ(d2["solver"]["ipopt_options"]["mumps_scaling"], "0");
   // A bad choice is a usage error.
   EXPECT_EQ(run_cli("planarize " + q(dir / "grid.obj") + " -o " + q(dir / "x.obj") + " --solver cg").exit_code, 2);
 }

@@ -138,6 +138,7 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
     solver.default_ipopt_option("mumps_pivot_order", "0");
     solver.default_ipopt_option("mumps_scaling", "0");
     solver.default_ipopt_option("mumps_mem_percent", "100");
+    res.ipopt_options = solver.ipopt_options;
     auto run = [&](double w_fair, double w_norm) {
       Problem prob;
       prob.allocate(l);

@@ -79,6 +79,8 @@ struct DualizeResult {
   int solves = 0;
   std::string first_failure;           ///< status of the failed first solve, if retried
   double w_fair_used = 0, w_norm_used = 0;
+  /// The Ipopt options the solves ran with: the user's and dualize's MUMPS defaults.
+  std::vector<std::pair<std::string, std::string>> ipopt_options;
   double seconds_optimizer = 0, seconds_function = 0, seconds_setup = 0;
   std::vector<std::pair<std::string, double>> energies;
   PlanarityReport after;
