@@ -32,6 +32,36 @@ RationalizeOptions small_options(const PolyMesh& mesh, int prism_level, int max_
   o.phase_one_max_level = phase_one_level;
   return o;
 }
+
+/// A random cell of the octree (corner in [-1.5, 1.5]^3, size 0.05..0.55) as its eight octants.
+void random_octants(std::mt19937_64& rng, std::array<Vec3, 8>& lo, std::array<Vec3, 8>& hi) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  const Vec3 corner(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
+  const double size = 0.05 + 0.5 * (u(rng) + 1) / 2;
+  for (int c = 0; c < 8; ++c) {
+    lo[c] = corner + size * Vec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+    hi[c] = lo[c] + Vec3::Constant(size);
+  }
+}
+
+/// The octant mask by the general single-box SAT (the reference of the octant-mask tests).
+std::uint8_t single_box_mask(const AnglePrism& p, const std::array<Vec3, 8>& lo, const std::array<Vec3, 8>& hi) {
+  std::uint8_t mask = 0;
+  for (int c = 0; c < 8; ++c)
+    if (overlaps(p, lo[c], hi[c])) mask |= static_cast<std::uint8_t>(1u << c);
+  return mask;
+}
+
+/// How many masks were empty, full or mixed: a mask test must see all three often.
+struct MaskKinds {
+  int none = 0, some = 0, all = 0;
+  void add(std::uint8_t m) { none += m == 0, all += m == 0xff, some += m != 0 && m != 0xff; }
+  void expect_all_kinds() const {
+    EXPECT_GT(none, 100);
+    EXPECT_GT(some, 100);
+    EXPECT_GT(all, 10);
+  }
+};
 }  // namespace
 
 TEST(PrismHierarchy, ChildrenPartitionTheirParentRowByRow) {
@@ -161,29 +191,18 @@ TEST(Parachute, OctantMaskAgreesWithTheSingleBoxTest) {
   // exactly the per-box answers of overlaps() (random hulls, margins and cells).
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
-  int some = 0, none = 0, all = 0;
+  MaskKinds kinds;
   for (int trial = 0; trial < 4000; ++trial) {
     std::array<Vec3, 6> corners;
     for (auto& c : corners) c = Vec3(u(rng), u(rng), u(rng)) * (0.2 + 0.8 * (u(rng) + 1) / 2);
     const AnglePrism p = enclosure_from_corners(corners, trial % 3 == 0 ? 0.0 : 0.02 * (u(rng) + 1));
-    const Vec3 corner(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
-    const double size = 0.05 + 0.5 * (u(rng) + 1) / 2;
     std::array<Vec3, 8> lo, hi;
-    for (int c = 0; c < 8; ++c) {
-      lo[c] = corner + size * Vec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
-      hi[c] = lo[c] + Vec3::Constant(size);
-    }
-    std::uint8_t expected = 0;
-    for (int c = 0; c < 8; ++c)
-      if (overlaps(p, lo[c], hi[c])) expected |= static_cast<std::uint8_t>(1u << c);
+    random_octants(rng, lo, hi);
+    const std::uint8_t expected = single_box_mask(p, lo, hi);
     ASSERT_EQ(int(overlaps_octants(p, lo, hi)), int(expected)) << "trial " << trial;
-    none += expected == 0;
-    all += expected == 0xff;
-    some += expected != 0 && expected != 0xff;
+    kinds.add(expected);
   }
-  EXPECT_GT(none, 100);
-  EXPECT_GT(some, 100);
-  EXPECT_GT(all, 10);
+  kinds.expect_all_kinds();
 }
 
 TEST(Parachute, FrustumOctantMaskAgreesWithTheSingleBoxTest) {
@@ -191,7 +210,7 @@ TEST(Parachute, FrustumOctantMaskAgreesWithTheSingleBoxTest) {
   // translation), mapped by a random affine map, against the general single-box SAT.
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> u(-1, 1);
-  int some = 0, none = 0, all = 0;
+  MaskKinds kinds;
   for (int trial = 0; trial < 4000; ++trial) {
     std::array<Vec3, 6> corners;
     for (int k = 0; k < 3; ++k) corners[k] = Vec3(u(rng), u(rng), u(rng));
@@ -204,24 +223,13 @@ TEST(Parachute, FrustumOctantMaskAgreesWithTheSingleBoxTest) {
     for (auto& c : corners) c = 0.9 * (a * c);
     const double margin = trial % 3 == 0 ? 0.0 : 0.02 * (u(rng) + 1);
     const AnglePrism p = enclosure_from_corners(corners, margin);
-    const Vec3 corner(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
-    const double size = 0.05 + 0.5 * (u(rng) + 1) / 2;
     std::array<Vec3, 8> lo, hi;
-    for (int c = 0; c < 8; ++c) {
-      lo[c] = corner + size * Vec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
-      hi[c] = lo[c] + Vec3::Constant(size);
-    }
-    std::uint8_t expected = 0;
-    for (int c = 0; c < 8; ++c)
-      if (overlaps(p, lo[c], hi[c])) expected |= static_cast<std::uint8_t>(1u << c);
+    random_octants(rng, lo, hi);
+    const std::uint8_t expected = single_box_mask(p, lo, hi);
     ASSERT_EQ(int(octant_mask_frustum(corners, margin, lo, hi)), int(expected)) << "trial " << trial;
-    none += expected == 0;
-    all += expected == 0xff;
-    some += expected != 0 && expected != 0xff;
+    kinds.add(expected);
   }
-  EXPECT_GT(none, 100);
-  EXPECT_GT(some, 100);
-  EXPECT_GT(all, 10);
+  kinds.expect_all_kinds();
 }
 
 TEST(Parachute, SubPrismEnclosuresAreFrusta) {
