@@ -154,18 +154,21 @@ void project(const std::array<Vec3, 6>& corners, const Vec3& axis, double& pmin,
 
 }  // namespace
 
+void dilated_bounds(const std::array<Vec3, 6>& corners, double margin, Vec3& lo, Vec3& hi) {
+  lo = hi = corners[0];
+  for (const auto& c : corners) {
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  lo -= Vec3::Constant(margin);
+  hi += Vec3::Constant(margin);
+}
+
 AnglePrism enclosure_from_corners(const std::array<Vec3, 6>& corners, double margin) {
   AnglePrism out;
   out.corners = corners;
   out.margin = margin;
-  out.lo = out.corners[0];
-  out.hi = out.corners[0];
-  for (const auto& c : out.corners) {
-    out.lo = out.lo.cwiseMin(c);
-    out.hi = out.hi.cwiseMax(c);
-  }
-  out.lo -= Vec3::Constant(out.margin);
-  out.hi += Vec3::Constant(out.margin);
+  dilated_bounds(corners, margin, out.lo, out.hi);
   int t = 0;
   for (int a = 0; a < 6; ++a)
     for (int b = a + 1; b < 6; ++b)
@@ -215,19 +218,10 @@ namespace {
 /// Signed volume (x6) of the tetrahedron (a, b, c, d).
 double orient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) { return (b - a).cross(c - a).dot(d - a); }
 
-}  // namespace
-
-namespace {
-
 std::uint8_t octant_mask_impl(const std::array<Vec3, 6>& corners, double margin, const std::array<Vec3, 8>& lo_in,
                               const std::array<Vec3, 8>& hi_in, bool frustum) {
-  Vec3 plo = corners[0], phi = corners[0];
-  for (const auto& c : corners) {
-    plo = plo.cwiseMin(c);
-    phi = phi.cwiseMax(c);
-  }
-  plo -= Vec3::Constant(margin);
-  phi += Vec3::Constant(margin);
+  Vec3 plo, phi;
+  dilated_bounds(corners, margin, plo, phi);
   std::uint8_t mask = 0;
   for (int c = 0; c < 8; ++c) {
     bool in = true;

@@ -256,13 +256,7 @@ class Rationalizer {
     const Parachute& para = parachutes_[p.parachute];
     ++geometry_calls_;
     angle_prism_hull(prisms_[para.face], para.ordered_base, p.level, p.index, c.corners, c.margin);
-    c.lo = c.hi = c.corners[0];
-    for (const auto& q : c.corners) {
-      c.lo = c.lo.cwiseMin(q);
-      c.hi = c.hi.cwiseMax(q);
-    }
-    c.lo -= Vec3::Constant(c.margin);
-    c.hi += Vec3::Constant(c.margin);
+    dilated_bounds(c.corners, c.margin, c.lo, c.hi);
     return c;
   }
 

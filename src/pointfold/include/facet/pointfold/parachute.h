@@ -47,6 +47,9 @@ struct AnglePrism {
   std::array<double, 20> pmin, pmax;
 };
 
+/// Bounding box [lo, hi] of conv(corners) dilated by `margin` (max-norm).
+void dilated_bounds(const std::array<Vec3, 6>& corners, double margin, Vec3& lo, Vec3& hi);
+
 /// The enclosure with hull `corners` dilated by `margin`: fills the bounding box and the hull's
 /// separating-axis candidates (what angle_prism() does after computing corners and margin).
 AnglePrism enclosure_from_corners(const std::array<Vec3, 6>& corners, double margin);
