@@ -48,7 +48,7 @@ void register_generate(CLI::App& app) {
       "  cylinder      open quad cylinder, two boundary loops [24 x 8 quads]\n"
       "  shell-roof    freeform shell roof of fairly regular triangles [14 rows: 468 faces]\n"
       "  quad-grid     non-planar quad grid on a doubly curved surface [10 x 10 quads]\n"
-      "  decocube      decocube as in the dissertation (implicit, genus 13, CGAL-meshed) [3: 1038 faces]\n"
+      "  decocube      decocube as in the dissertation (implicit, genus 13, CGAL-meshed, near-uniform) [3: 968 faces]\n"
       "Examples:\n"
       "  facet generate icosphere -o sphere.obj\n"
       "  facet generate torus --quads --resolution 24 -o torus.off\n"

@@ -3,7 +3,7 @@
 // The dissertation reports, for Ipopt + MA57 on an i7 of 2013: DECOCUBE (960 triangles) 5 s with
 // E_pos only, 50 s with E_pos + E_norm, 90 s with fairing as well; KITTEN (3352 triangles) 360 s
 // with E_pos + E_norm, 1300 s with higher fairing. Neither mesh is in ../shared/data: a
-// decocube of 1038 triangles is generated (facet/core/generators.h; the same implicit model,
+// decocube of 968 triangles is generated (facet/core/generators.h; the same implicit model,
 // not the same triangulation), and closed meshes of the same sizes stand in (helmet, anchor,
 // rotor ~1000 triangles; elk, couplingdown ~3300-3700 triangles). The weights of those runs are not given; the configurations here are
 // ours and printed with every row:
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
       for (const auto& c : configs) run(fs::path(pos[1]).filename().string(), m, c);
       return 0;
     }
-    // The dissertation's model itself, generated (facet generate decocube: 1038 triangles).
+    // The dissertation's model itself, generated (facet generate decocube: 968 triangles).
     {
       const PolyMesh m = generate::decocube(3);
       for (const auto& c : configs) run("decocube (generated)", m, c);

@@ -1,6 +1,10 @@
 // Counts and topology of every built-in shape, checked with compute_mesh_stats and by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "facet/core/errors.h"
 #include "facet/core/generators.h"
 #include "facet/core/metrics.h"
@@ -94,19 +98,35 @@ TEST(Generators, AreDeterministic) {
   for (auto v : a.vertices()) EXPECT_EQ(a.point(v), b.point(b.vertex_handle(v.idx())));
 }
 
-TEST(Generators, DecocubeIsAClosedGenus13SurfaceNearItsImplicitForm) {
+TEST(Generators, DecocubeIsANearUniformClosedGenus13SurfaceOnItsImplicitForm) {
   const PolyMesh a = generate::decocube(3);
-  EXPECT_EQ(a.n_faces(), 1038u);
+  EXPECT_EQ(a.n_faces(), 968u);
   expect_topology(a, -24, 0, 13);
-  // Every vertex on the implicit surface f = 0 (the mesher's oracle bisects to 1e-9 of the
-  // bounding sphere's size): f changes sign across it, |f| is small against its range.
+  // Every vertex on the implicit surface f = 0 (projected by Newton steps after remeshing).
   for (auto v : a.vertices()) {
     const auto p = a.point(v);
     const double x2 = p[0] * p[0], y2 = p[1] * p[1], z2 = p[2] * p[2], aa = 0.95 * 0.95;
     auto ring = [&](double u2, double v2, double w2) {
       return (u2 + v2 - aa) * (u2 + v2 - aa) + (w2 - 1) * (w2 - 1);
     };
-    EXPECT_NEAR(ring(x2, y2, z2) * ring(y2, z2, x2) * ring(z2, x2, y2) - 0.01, 0.0, 1e-6);
+    EXPECT_NEAR(ring(x2, y2, z2) * ring(y2, z2, x2) * ring(z2, x2, y2) - 0.01, 0.0, 1e-12);
+  }
+  // Near-uniform like the dissertation's (K-set tilable) input: edges within [0.4, 1.6] of the
+  // mean (the Delaunay mesh of the same surface spans [0.17, 1.9]), no angle below 10 degrees.
+  double mean = 0;
+  for (auto e : a.edges()) mean += a.calc_edge_length(e);
+  mean /= static_cast<double>(a.n_edges());
+  for (auto e : a.edges()) {
+    EXPECT_GT(a.calc_edge_length(e), 0.4 * mean);
+    EXPECT_LT(a.calc_edge_length(e), 1.6 * mean);
+  }
+  for (auto f : a.faces()) {
+    std::vector<Vec3> c;
+    for (auto v : a.fv_range(f)) c.push_back(to_eigen(a.point(v)));
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 u = (c[(k + 1) % 3] - c[k]).normalized(), w = (c[(k + 2) % 3] - c[k]).normalized();
+      EXPECT_GT(std::acos(std::clamp(u.dot(w), -1.0, 1.0)), 10.0 * M_PI / 180.0);
+    }
   }
   const PolyMesh b = generate::decocube(3);
   ASSERT_EQ(b.n_vertices(), a.n_vertices());

@@ -45,10 +45,12 @@ PolyMesh twisted_quad_grid(int n = 10, double twist = 0.6);
 
 /// A DECOCUBE as in the dissertation's Section 3.4 (Figure 3.4; its mesh is not public): the
 /// implicit decocube (MathWorld's form with a = 0.95, c = 0.01: six rings on the faces of the
-/// cube [-1,1]^3, fused where they meet at the 12 edge midpoints; closed, genus 13) meshed by
-/// CGAL's surface mesher (facet angles >= 30 degrees, Delaunay balls of radius <= 2/resolution,
-/// distance <= 0.2/resolution); deterministic. Resolution 3..40; 3 gives 1038 triangles (the
-/// dissertation's has 960).
+/// cube [-1,1]^3, fused where they meet at the 12 edge midpoints; closed, genus 13), meshed by
+/// CGAL's surface mesher (facet angles >= 30 degrees, Delaunay balls of radius <=
+/// 0.75/resolution, distance <= 0.075/resolution), then isotropically remeshed (CGAL, target
+/// edge 0.63/resolution) with its vertices projected onto f = 0: near-uniform like the
+/// dissertation's K-set tilable input. Deterministic. Resolution 3..40; 3 gives 968 triangles
+/// (the dissertation's has 960).
 PolyMesh decocube(int resolution = 3);
 
 /// Names accepted by `facet generate`.
