@@ -13,10 +13,14 @@
 //
 //   facet_bench_vtpi_dualize [DATA] [--configs pos,norm,fair] [--solver auto|newton|ipopt]
 //   facet_bench_vtpi_dualize mesh FILE [--configs ...]
+//   facet_bench_vtpi_dualize scaling [--resolutions 3,4,6,8,10,13] [--configs ...]
+//     growth with size: the generated decocube at each resolution (968 to about 20k triangles)
+// Common: [--time-limit S] per solve (0: none).
 // One Markdown row per run (CPU time of the process included, since the machine may be shared).
 #include <sys/resource.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <sstream>
@@ -35,6 +39,7 @@ namespace fs = std::filesystem;
 namespace {
 
 vtpi::SolverMethod g_method = vtpi::SolverMethod::Ipopt;
+double g_time_limit = 0;
 
 double cpu_seconds() {
   rusage u{};
@@ -54,6 +59,7 @@ void run(const std::string& name, const PolyMesh& mesh, const std::string& confi
   o.w_norm = config == "pos" ? 0.0 : 0.1;
   o.w_fair = config == "fair" ? 0.1 : 0.0;
   o.solver.method = g_method;
+  o.solver.time_limit = g_time_limit;
   const double cpu0 = cpu_seconds();
   Stopwatch clock;
   const auto r = vtpi::dualize(mesh, o, Progress::none());
@@ -76,9 +82,11 @@ std::vector<std::string> split(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> pos, configs{"pos", "norm", "fair"};
+  std::vector<std::string> pos, configs{"pos", "norm", "fair"}, resolutions{"3", "4", "6", "8", "10", "13"};
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--configs") && i + 1 < argc) configs = split(argv[++i]);
+    else if (!std::strcmp(argv[i], "--resolutions") && i + 1 < argc) resolutions = split(argv[++i]);
+    else if (!std::strcmp(argv[i], "--time-limit") && i + 1 < argc) g_time_limit = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--solver") && i + 1 < argc) {
       const std::string m = argv[++i];
       g_method = m == "newton" ? vtpi::SolverMethod::Newton : m == "auto" ? vtpi::SolverMethod::Auto : vtpi::SolverMethod::Ipopt;
@@ -93,6 +101,13 @@ int main(int argc, char** argv) {
       if (pos.size() < 2) return std::fprintf(stderr, "usage: mesh FILE [--configs ...]\n"), 2;
       const PolyMesh m = read_mesh(pos[1]);
       for (const auto& c : configs) run(fs::path(pos[1]).filename().string(), m, c);
+      return 0;
+    }
+    if (!pos.empty() && pos[0] == "scaling") {
+      for (const auto& r : resolutions) {
+        const PolyMesh m = generate::decocube(std::stoi(r));
+        for (const auto& c : configs) run("decocube -r " + r, m, c);
+      }
       return 0;
     }
     // The dissertation's model itself, generated (facet generate decocube: 968 triangles).
