@@ -108,17 +108,18 @@ PolyMesh decocube(int resolution) {
   // congruence classes). The pure-E_pos dual is sensitive to this: on the Delaunay mesh of
   // 1038 triangles Ipopt needed 310 iterations and a regularized retry (docs/vtpi.md).
   const CGAL::Surface_mesh_default_criteria_3<Tr> criteria(30.0, 0.75 / resolution, 0.075 / resolution);
-  // The mesher's initial points come from CGAL's default random generator: seed it for a
-  // deterministic mesh, and give other CGAL code in this thread its generator back afterwards.
+  // The mesher's initial points come from CGAL's default random generator, and the remeshing
+  // draws from it too (measured at resolution 13): seed it for a deterministic mesh, and give
+  // other CGAL code in this thread its generator back afterwards.
   const CGAL::Random saved = CGAL::get_default_random();
   CGAL::get_default_random() = CGAL::Random(0);
   Tr tr;
   C2t3 c2t3(tr);
   CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_tag());
-  CGAL::get_default_random() = saved;
   CGAL::Surface_mesh<Point3> sm = canonical(c2t3);
   CGAL::Polygon_mesh_processing::isotropic_remeshing(faces(sm), 0.63 / resolution, sm,
                                                      CGAL::parameters::number_of_iterations(10));
+  CGAL::get_default_random() = saved;
   sm.collect_garbage();
   for (auto v : sm.vertices()) sm.point(v) = onto_decocube(sm.point(v));
   PolygonSoup soup;
