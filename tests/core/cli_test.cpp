@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "test_support.h"
@@ -35,6 +37,22 @@ TEST(Cli, GenerateThenInfoWithReport) {
   EXPECT_EQ(rep["statistics"]["faces"], 72);
   EXPECT_TRUE(rep.contains("total_seconds"));
   EXPECT_TRUE(rep.contains("peak_memory_mib"));
+}
+
+TEST(Cli, GeneratedDecocubeIsTheSameInEveryRun) {
+  // The same command gives the same file (CGAL's mesher and remeshing seeded; resolution 8,
+  // where repeated calls inside one process differ, see facet/core/generators.h).
+  facet::test::TempDir dir;
+  std::string text[2];
+  for (int k = 0; k < 2; ++k) {
+    const auto path = dir / ("d" + std::to_string(k) + ".obj");
+    const auto r = run_cli("generate decocube -r 8 -o '" + path.string() + "' --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(path);
+    text[k].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  EXPECT_GT(text[0].size(), 100000u);
+  EXPECT_EQ(text[0], text[1]);
 }
 
 TEST(Cli, BadInputIsOneLineAndExitCode2) {

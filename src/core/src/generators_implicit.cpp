@@ -109,8 +109,10 @@ PolyMesh decocube(int resolution) {
   // 1038 triangles Ipopt needed 310 iterations and a regularized retry (docs/vtpi.md).
   const CGAL::Surface_mesh_default_criteria_3<Tr> criteria(30.0, 0.75 / resolution, 0.075 / resolution);
   // The mesher's initial points come from CGAL's default random generator, and the remeshing
-  // draws from it too (measured at resolution 13): seed it for a deterministic mesh, and give
-  // other CGAL code in this thread its generator back afterwards.
+  // may draw from it too: seed it for both, so that every run gives the same
+  // mesh, and give other CGAL code in this thread its generator back afterwards. (Within one
+  // process a second call may still differ: the mesher's refinement order follows handle
+  // addresses.)
   const CGAL::Random saved = CGAL::get_default_random();
   CGAL::get_default_random() = CGAL::Random(0);
   Tr tr;

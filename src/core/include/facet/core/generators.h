@@ -49,8 +49,9 @@ PolyMesh twisted_quad_grid(int n = 10, double twist = 0.6);
 /// CGAL's surface mesher (facet angles >= 30 degrees, Delaunay balls of radius <=
 /// 0.75/resolution, distance <= 0.075/resolution), then isotropically remeshed (CGAL, target
 /// edge 0.63/resolution) with its vertices projected onto f = 0: near-uniform like the
-/// dissertation's K-set tilable input. Deterministic. Resolution 3..40; 3 gives 968 triangles
-/// (the dissertation's has 960).
+/// dissertation's K-set tilable input. Seeded, so every run (process) gives the same mesh; two
+/// calls in one process may differ, since CGAL's mesher orders its refinement by handle
+/// addresses. Resolution 3..40; 3 gives 968 triangles (the dissertation's has 960).
 PolyMesh decocube(int resolution = 3);
 
 /// Names accepted by `facet generate`.
