@@ -23,6 +23,7 @@ struct PointfoldOptions {
   std::string memory = "2G";
   int max_level = 15, prism_level = 7, phase_one_level = 5;
   std::uint64_t search_budget = 2000;
+  double split_margin = 0;
   CommonOptions common;
 };
 
@@ -93,6 +94,7 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
   ro.prism_level = o.prism_level;
   ro.phase_one_max_level = o.phase_one_level;
   ro.search_budget = o.search_budget;
+  ro.split_margin = o.split_margin;
   report["input"] = {{"file", o.input}, {"statistics", to_json(stats)}};
   report["options"] = {{"height", ro.validity.height},
                        {"tolerance", ro.validity.tolerance},
@@ -104,7 +106,8 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
                        {"max_level", ro.max_level},
                        {"prism_level", ro.prism_level},
                        {"phase_one_max_level", ro.phase_one_max_level},
-                       {"search_budget", ro.search_budget}};
+                       {"search_budget", ro.search_budget},
+                       {"split_margin", ro.split_margin}};
 
   Progress progress = stderr_progress("pointfold", o.common);
   if (ro.validity.isf) {
@@ -265,6 +268,10 @@ void register_pointfold(CLI::App& app) {
   sub->add_option("--phase-one-level", o->phase_one_level, "Last breadth-first level (default 5)")->check(CLI::Range(0, 20));
   sub->add_option("--search-budget", o->search_budget,
                   "Cells a greedy round visits without improvement before it stops (0: exhaustive; default 2000)");
+  sub->add_option("--split-margin", o->split_margin,
+                  "Split a sub-prism only where its enclosure's margin exceeds this fraction of the cells "
+                  "(0: in step with the octree, as Section 7.2; default 0)")
+      ->check(CLI::Range(0.0, 1.0));
   add_common_options(*sub, o->common);
   sub->callback([o] { run("pointfold", o->common, [&](json& report) { return run_pointfold(*o, report); }); });
 }

@@ -7,7 +7,7 @@
 // elements of empty validity volumes.
 //
 // Usage: facet_bench_pointfold_rationalize [MESH | shell-roof:ROWS ...] [--configs cp,isf,cc]
-//                                          [--search-budget N] [--memory-mib M]
+//                                          [--search-budget N] [--memory-mib M] [--split-margin R]
 // Default: arch/dos_tri_dome.obj, arch/rgs_Taut.ply (../shared/data) and shell-roof:14 (468 faces).
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -49,12 +49,13 @@ double cpu_seconds() {
   return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-int run(const std::string& spec, const Config& c, std::uint64_t budget, std::uint64_t memory) {
+int run(const std::string& spec, const Config& c, std::uint64_t budget, std::uint64_t memory, double split_margin) {
   const PolyMesh mesh = load(spec);
   pointfold::RationalizeOptions o;
   o.validity.height = 0.2 * mean_edge_length(mesh);
   o.validity.tolerance = 0.02 * o.validity.height;
   o.search_budget = budget;
+  o.split_margin = split_margin;
   if (memory) o.memory_budget = memory;
   if (c.cc) o.validity.centricity_radius = 0.05 * mean_edge_length(mesh);
   Stopwatch clock;
@@ -92,11 +93,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> meshes;
   std::vector<Config> configs;
   std::uint64_t budget = 2000, memory = 0;
+  double split_margin = 0;
   std::string config_list = "cp,isf,cc";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--configs" && i + 1 < argc) config_list = argv[++i];
     else if (a == "--search-budget" && i + 1 < argc) budget = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--split-margin" && i + 1 < argc) split_margin = std::strtod(argv[++i], nullptr);
     else if (a == "--memory-mib" && i + 1 < argc) memory = std::strtoull(argv[++i], nullptr, 10) << 20;
     else meshes.push_back(a);
   }
@@ -116,7 +119,7 @@ int main(int argc, char** argv) {
       const pid_t pid = fork();
       if (pid == 0) {
         try {
-          std::_Exit(run(m, c, budget, memory));
+          std::_Exit(run(m, c, budget, memory, split_margin));
         } catch (const std::exception& e) {
           std::fprintf(stderr, "%s: %s\n", m.c_str(), e.what());
           std::_Exit(2);

@@ -286,6 +286,63 @@ TEST(Rationalize, SmallRoofIsCoveredByValidPyramidsOfFewDies) {
   EXPECT_LT(r.dies.size(), roof.n_faces() / 2) << "a regular roof shares dies";
 }
 
+TEST(Rationalize, CoarseSubPrismsKeepEveryValidOverlap) {
+  // Section 7.2 refines the parachutes with the octree; with split_margin a sub-prism is split
+  // only where its enclosure is loose against the cells, and a cell is tested against the
+  // coarser enclosure otherwise. A valid apex of triangle T under ordering o gives a trihedron (its apex angles)
+  // that must keep T's parachute o associated with every cell on its path down the octree, at
+  // coarse levels (where sub-prisms stay coarser than the octree level) as at fine ones.
+  const PolyMesh roof = generate::shell_roof(6);
+  RationalizeOptions o = small_options(roof, 7, 15, 5);
+  o.split_margin = 1.0 / 16;
+  const auto volumes = validity_volumes(roof, o.validity);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  constexpr int kLevels = 12;
+  int paths = 0, coarse = 0, finest = 0;
+  Vec3 first_trihedron = Vec3::Zero();
+  for (std::size_t f = 0; f < volumes.size(); f += 9) {
+    const PrismVolume prism = prism_volume(volumes[f]);
+    ASSERT_FALSE(prism.empty);
+    for (int ordering = 0; ordering < 3; ++ordering) {
+      double a = u(rng), b = u(rng);
+      if (a + b > 1) a = 1 - a, b = 1 - b;
+      const Vec3 apex = prism.point(Vec3(1 - a - b, a, b), u(rng));
+      if (!volumes[f].valid(apex)) continue;
+      const AngleTriplet t = apex_angles(volumes[f].base.rotated(ordering), apex);
+      if (!paths) first_trihedron = Vec3(t[0], t[1], t[2]);
+      const auto path = associations_along_path(roof, o, Vec3(t[0], t[1], t[2]), kLevels);
+      ASSERT_EQ(path.size(), std::size_t(kLevels + 1)) << "face " << f << " ordering " << ordering;
+      for (int level = 0; level <= kLevels; ++level) {
+        bool found = false;
+        for (const auto& p : path[level]) {
+          if (p.face != static_cast<int>(f) || p.ordering != ordering) continue;
+          found = true;
+          coarse += p.prism_level < std::min(level, o.prism_level);
+          finest += p.prism_level == o.prism_level;
+        }
+        ASSERT_TRUE(found) << "face " << f << " ordering " << ordering << " lost at level " << level;
+      }
+      ++paths;
+    }
+  }
+  EXPECT_GT(paths, 20);
+  EXPECT_GT(coarse, 0);  // the path met sub-prisms kept coarser than the octree level
+  EXPECT_GT(finest, 0);  // and sub-prisms of the finest level
+  // In step with the octree (split_margin 0, the default), every sub-prism of a cell at level L
+  // is of level min(L, prism_level).
+  o.split_margin = 0;
+  const auto path = associations_along_path(roof, o, first_trihedron, kLevels);
+  ASSERT_EQ(path.size(), std::size_t(kLevels + 1));
+  int checked = 0;
+  for (std::size_t level = 0; level < path.size(); ++level)
+    for (const auto& p : path[level]) {
+      ASSERT_EQ(p.prism_level, std::min<int>(level, o.prism_level)) << "level " << level;
+      ++checked;
+    }
+  EXPECT_GT(checked, 0);
+}
+
 TEST(Rationalize, IsDeterministic) {
   const PolyMesh roof = generate::shell_roof(2);
   const RationalizeOptions o = small_options(roof, 4, 8, 3);
@@ -298,30 +355,33 @@ TEST(Rationalize, SameResultForAnyThreadCountAndMemoryBudget) {
   // The parallel parts (phase I levels, geometry, prism-cell tests, candidates) assemble their
   // results in a fixed order, and the memory budget only decides what is kept or recomputed:
   // one thread, two threads and a budget too small to keep anything give the same dies.
-  const PolyMesh roof = generate::shell_roof(2);
-  RationalizeOptions o = small_options(roof, 4, 9, 3);
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const auto one = rationalize(roof, o, Progress::none());
-  omp_set_num_threads(2);
-  const auto two = rationalize(roof, o, Progress::none());
-  o.cache_capacity = 500;  // the geometry cache starts many new generations
-  const auto small_cache = rationalize(roof, o, Progress::none());
-  o.cache_capacity = 0;
-  o.memory_budget = 1;  // below the process's resident set: no phase-I level, no cache, no kept nodes
-  const auto tight = rationalize(roof, o, Progress::none());
-  omp_set_num_threads(threads);
-  EXPECT_EQ(tight.phase_one_levels, 0);
-  EXPECT_GT(one.phase_one_levels, 0);
-  EXPECT_GT(small_cache.prism_geometries, one.prism_geometries);
-  EXPECT_GT(tight.prism_geometries, small_cache.prism_geometries);
-  for (const auto* r : {&two, &small_cache, &tight}) {
-    ASSERT_EQ(one.dies.size(), r->dies.size());
-    for (std::size_t d = 0; d < one.dies.size(); ++d) {
-      EXPECT_EQ(one.dies[d].angles, r->dies[d].angles) << "die " << d;
-      EXPECT_EQ(one.dies[d].elements, r->dies[d].elements) << "die " << d;
+  for (const double split_margin : {0.0, 1.0 / 16}) {
+    const PolyMesh roof = generate::shell_roof(2);
+    RationalizeOptions o = small_options(roof, 4, 9, 3);
+    o.split_margin = split_margin;  // in step with the octree, and split where loose
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const auto one = rationalize(roof, o, Progress::none());
+    omp_set_num_threads(2);
+    const auto two = rationalize(roof, o, Progress::none());
+    o.cache_capacity = 500;  // the geometry cache starts many new generations
+    const auto small_cache = rationalize(roof, o, Progress::none());
+    o.cache_capacity = 0;
+    o.memory_budget = 1;  // below the process's resident set: no phase-I level, no cache, no kept nodes
+    const auto tight = rationalize(roof, o, Progress::none());
+    omp_set_num_threads(threads);
+    EXPECT_EQ(tight.phase_one_levels, 0);
+    EXPECT_GT(one.phase_one_levels, 0);
+    EXPECT_GT(small_cache.prism_geometries, one.prism_geometries);
+    EXPECT_GT(tight.prism_geometries, small_cache.prism_geometries);
+    for (const auto* r : {&two, &small_cache, &tight}) {
+      ASSERT_EQ(one.dies.size(), r->dies.size());
+      for (std::size_t d = 0; d < one.dies.size(); ++d) {
+        EXPECT_EQ(one.dies[d].angles, r->dies[d].angles) << "die " << d;
+        EXPECT_EQ(one.dies[d].elements, r->dies[d].elements) << "die " << d;
+      }
+      for (std::size_t f = 0; f < one.elements.size(); ++f) EXPECT_EQ(one.elements[f].apex, r->elements[f].apex);
     }
-    for (std::size_t f = 0; f < one.elements.size(); ++f) EXPECT_EQ(one.elements[f].apex, r->elements[f].apex);
   }
 }
 

@@ -39,10 +39,14 @@ struct Parachute {
 };
 
 /// A sub-prism (level, index) of a parachute: 8 bytes per association (index < 4^10 fits 24 bits).
+/// `split`: whether the next refinement of the cell holding it tests its four children instead
+/// of the sub-prism itself (always in step with the octree; with split_margin, decided from its
+/// enclosure's margin against the cells that refinement makes, see splits()).
 struct PrismRef {
   std::uint32_t parachute;
   std::uint32_t index : 24;
-  std::uint32_t level : 8;
+  std::uint32_t level : 7;
+  std::uint32_t split : 1 = 0;
 };
 static_assert(sizeof(PrismRef) == 8);
 
@@ -234,6 +238,22 @@ class Rationalizer {
     return angle_prism(prisms_[para.face], para.ordered_base, p.level, p.index);
   }
 
+  /// Whether a sub-prism whose enclosure has the dilation `margin` is split into its four
+  /// children when tested against cells of size `cell_size`. Section 7.2 refines the parachutes
+  /// in step with the octree (split_margin 0: always). With split_margin R > 0 a sub-prism is
+  /// split only where its enclosure is loose against the cells. Testing a sub-prism instead of
+  /// its children is conservative: its enclosure holds its image and so each child's (a cell
+  /// meeting a child's image meets it), so no valid overlap is lost. What it adds are cells its
+  /// enclosure meets beyond its image: the hull of the first-order images lies within the
+  /// second-order remainder of the image and the margin is twice that remainder, so these
+  /// cells lie within about 1.5 margins of the image, i.e. within 1.5 R cells; they fall away
+  /// as the cells shrink (the sub-prism then splits). In step with the octree, a cell crossed by
+  /// many parachutes carries all their sub-prisms of its own level, most of them far tighter
+  /// than the cell needs.
+  bool splits(double margin, double cell_size) const {
+    return options_.split_margin <= 0 || margin > options_.split_margin * cell_size;
+  }
+
   /// Key of a sub-prism in the geometry cache: the same sub-prism is tested against the
   /// children of every cell it overlaps, at every visit of a greedy round.
   static std::uint64_t cache_key(const PrismRef& p) {
@@ -266,16 +286,20 @@ class Rationalizer {
   template <class Frontier>
   void prefill(const Frontier& frontier) {
     if (!cache_open()) return;
+    // Parents with their split flag in bit 63 (the cache key uses bits 0..57).
+    constexpr std::uint64_t kSplitBit = 1ull << 63;
     std::vector<std::uint64_t> parents;
     for (const auto* n : frontier)
-      for (const auto& p : n->cell.prisms) parents.push_back(cache_key(p));
+      for (const auto& p : n->cell.prisms)
+        parents.push_back(cache_key(p) | (p.level < options_.prism_level && p.split ? kSplitBit : 0));
     std::sort(parents.begin(), parents.end());
     parents.erase(std::unique(parents.begin(), parents.end()), parents.end());
     std::vector<std::uint64_t> keys;
     keys.reserve(parents.size() * 4);
-    for (const std::uint64_t k : parents) {
+    for (const std::uint64_t key : parents) {
+      const std::uint64_t k = key & ~kSplitBit;
       const PrismRef p = from_key(k);
-      if (p.level < options_.prism_level) {
+      if (key & kSplitBit) {
         for (const auto idx : subtriangle_children(p.level, p.index)) {
           const std::uint64_t c = cache_key({p.parachute, idx, static_cast<std::uint8_t>(p.level + 1)});
           if (!cache_.count(c)) keys.push_back(c);
@@ -348,7 +372,7 @@ class Rationalizer {
   /// than two distinct triangles are dropped (a single triangle is always coverable alone).
   /// `store`: add computed geometry to the cache (only where no other thread refines at the same
   /// time); `parallel`: split the work among threads.
-  std::vector<Cell> refine(const Cell& cell, bool store, bool parallel) const {
+  std::vector<Cell> refine(const Cell& cell, bool store, bool parallel, int min_triangles = 2) const {
     std::array<Cell, 8> children;
     std::array<Vec3, 8> lo, hi;
     for (int c = 0; c < 8; ++c) {
@@ -358,8 +382,8 @@ class Rationalizer {
       children[c].level = cell.level + 1;
       cell_box(children[c], lo[c], hi[c]);
     }
-    // Sub-prisms to test: the four children of each prism above the finest prism level, the
-    // prism itself at the finest level (Section 7.2: prisms stop refining there).
+    // Sub-prisms to test: the four children of each prism marked for splitting (above the
+    // finest prism level, Section 7.2: prisms stop refining there), the prism itself otherwise.
     std::vector<PrismRef> subs;
     std::vector<char> fresh;  // a new child (its CC/ISF activity still to check)
     subs.reserve(cell.prisms.size() * 4);
@@ -367,17 +391,21 @@ class Rationalizer {
       // Covered triangles never count again (Fig. 7.7 counts uncovered parachutes only), so
       // their prisms are not refined: later rounds only refine what can still be covered.
       if (covered_[parachutes_[p.parachute].face]) continue;
-      if (p.level < options_.prism_level) {
+      if (p.level < options_.prism_level && p.split) {
         const auto idx = subtriangle_children(p.level, p.index);
         for (int s = 0; s < 4; ++s) {
           subs.push_back({p.parachute, idx[s], static_cast<std::uint8_t>(p.level + 1)});
           fresh.push_back(1);
         }
       } else {
-        subs.push_back(p);
+        PrismRef q = p;
+        q.split = 0;
+        subs.push_back(q);
         fresh.push_back(0);
       }
     }
+    // Whether a sub-prism splits at the children's own refinement (into cells half their size).
+    const double next_size = root_size_ / double(1ull << (cell.level + 2));
     const long m = static_cast<long>(subs.size());
     // A full cache starts a new generation here, before any entry is read by address.
     if (store && cache_open() && cache_room(1) == 0) {
@@ -408,6 +436,7 @@ class Rationalizer {
       if (any) {
         mask[i] = octant_mask_frustum(g.corners, g.margin, lo, hi);
         octant_tests_.fetch_add(1, std::memory_order_relaxed);
+        if (mask[i] && subs[i].level < options_.prism_level) subs[i].split = splits(g.margin, next_size);
       }
     };
     constexpr std::size_t kChunk = 1 << 15;
@@ -436,7 +465,7 @@ class Rationalizer {
     std::vector<Cell> kept;
     for (auto& c : children) {
       c.triangles = count_triangles(c.prisms);
-      if (c.triangles < 2) continue;
+      if (c.triangles < min_triangles || c.prisms.empty()) continue;
       c.prisms.shrink_to_fit();  // the budget counts what is stored
       kept.push_back(std::move(c));
     }
@@ -483,11 +512,12 @@ class Rationalizer {
   /// Distinct uncovered faces among the node's prisms: #parachutes(C) of Figure 7.7.
   int uncovered_triangles(const Cell& cell) const { return distinct_faces(cell.prisms, true); }
 
-  /// Phase I (Section 7.3): breadth-first expansion, level by level in parallel, until the
-  /// memory budget would be exceeded or the phase-I level is reached.
-  void phase_one(RationalizeResult& result) {
+  /// The root cell: a cube around every active parachute's level-0 enclosure (sets root_lo_,
+  /// root_size_), holding those level-0 prisms.
+  Cell make_root() {
     Cell root;
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    std::vector<double> margins;
     for (std::uint32_t p = 0; p < parachutes_.size(); ++p) {
       const PrismRef ref{p, 0, 0};
       if (!active(ref)) continue;
@@ -495,12 +525,53 @@ class Rationalizer {
       lo = lo.cwiseMin(g.lo);
       hi = hi.cwiseMax(g.hi);
       root.prisms.push_back(ref);
+      margins.push_back(g.margin);
     }
-    root_ = std::make_unique<Node>();
-    if (root.prisms.empty()) return;
+    if (root.prisms.empty()) return root;
     root_size_ = (hi - lo).maxCoeff() * (1 + 1e-9) + 1e-12;
     root_lo_ = lo;
+    // Level-0 prisms split at the root's refinement if large against its children.
+    for (std::size_t k = 0; k < root.prisms.size(); ++k)
+      root.prisms[k].split = options_.prism_level > 0 && splits(margins[k], 0.5 * root_size_);
     root.triangles = count_triangles(root.prisms);
+    return root;
+  }
+
+ public:
+  /// The test hook associations_along_path() (see rationalize.h).
+  std::vector<std::vector<PathAssociation>> path(const Vec3& angles, int levels) {
+    std::vector<std::vector<PathAssociation>> out;
+    covered_.assign(volumes_.size(), 0);
+    Cell cell = make_root();
+    for (int level = 0; level <= levels && !cell.prisms.empty(); ++level) {
+      std::vector<PathAssociation> here;
+      for (const auto& p : cell.prisms) {
+        const Parachute& para = parachutes_[p.parachute];
+        here.push_back({para.face, para.ordering, static_cast<int>(p.level)});
+      }
+      out.push_back(std::move(here));
+      if (level == levels) break;
+      Vec3 lo, hi;
+      cell_box(cell, lo, hi);
+      const Vec3 mid = 0.5 * (lo + hi);
+      const std::uint32_t i = 2 * cell.i + (angles[0] >= mid[0]), j = 2 * cell.j + (angles[1] >= mid[1]),
+                          k = 2 * cell.k + (angles[2] >= mid[2]);
+      Cell next;
+      next.i = i, next.j = j, next.k = k, next.level = cell.level + 1;
+      for (auto& c : refine(cell, false, false, 0))
+        if (c.i == i && c.j == j && c.k == k) next = std::move(c);
+      cell = std::move(next);
+    }
+    return out;
+  }
+
+ private:
+  /// Phase I (Section 7.3): breadth-first expansion, level by level in parallel, until the
+  /// memory budget would be exceeded or the phase-I level is reached.
+  void phase_one(RationalizeResult& result) {
+    Cell root = make_root();
+    root_ = std::make_unique<Node>();
+    if (root.prisms.empty()) return;
     root_->cell = std::move(root);
     stored_associations_ = root_->cell.prisms.size();
     std::vector<Node*> frontier{root_.get()};
@@ -871,6 +942,12 @@ RationalizeResult rationalize(const PolyMesh& mesh, const RationalizeOptions& op
   if (options.max_level < 1 || options.max_level > 20) throw InputError("pointfold: octree level must be in 1..20");
   Rationalizer r(mesh, options, progress);
   return r.run();
+}
+
+std::vector<std::vector<PathAssociation>> associations_along_path(const PolyMesh& mesh, const RationalizeOptions& options,
+                                                                  const Vec3& angles, int levels) {
+  Rationalizer r(mesh, options, Progress::none());
+  return r.path(angles, levels);
 }
 
 }  // namespace facet::pointfold

@@ -34,6 +34,13 @@ struct RationalizeOptions {
   /// Most sub-prism enclosures the geometry cache holds before it starts a new generation
   /// (0: as many as 35% of memory_budget allows). Changes the run time only, never the result.
   std::uint64_t cache_capacity = 0;
+  /// Sub-prism refinement (Section 7.2). 0: in step with the octree (a cell's refinement tests
+  /// the four children of every sub-prism above `prism_level`), as in the dissertation. R > 0:
+  /// a sub-prism is split only where its enclosure's margin exceeds R times the cells it is
+  /// tested against, else tested itself (conservative: its enclosure holds its children's
+  /// images). Changes the associations, hence possibly the dies; cuts the enclosures computed
+  /// where many parachutes cross the same cells (large designs of similar triangles).
+  double split_margin = 0;
 };
 
 /// One point-folded element: the pyramid over input face `face`.
@@ -93,5 +100,18 @@ struct RationalizeResult {
 
 /// Runs the rationalization on a triangle mesh (throws TopologyError for other faces).
 RationalizeResult rationalize(const PolyMesh& mesh, const RationalizeOptions& options, Progress& progress);
+
+/// A sub-prism associated with an octree cell: its face, the cyclic ordering of the parachute
+/// and its level in the 1-to-4 refinement.
+struct PathAssociation {
+  int face = -1, ordering = 0, prism_level = 0;
+};
+
+/// For tests of the prism-cell association (Sections 7.2-7.3): the sub-prisms associated with
+/// the octree cell holding the point `angles` of A^3, at levels 0..`levels`, refining only the
+/// cells on that path as the search does (but keeping cells of fewer than two triangles).
+/// Ends early where no sub-prism meets the cell.
+std::vector<std::vector<PathAssociation>> associations_along_path(const PolyMesh& mesh, const RationalizeOptions& options,
+                                                                  const Vec3& angles, int levels);
 
 }  // namespace facet::pointfold
