@@ -35,6 +35,16 @@ TEST(PointfoldCli, WritesVerifiedOutputs) {
   std::ifstream dies(out + "/dies.csv");
   std::getline(dies, line);
   EXPECT_EQ(line, "die,alpha0_deg,alpha1_deg,alpha2_deg,elements");
+  EXPECT_EQ(report["options"]["split_margin"].get<double>(), 0.0);  // in step with the octree by default
+  // --split-margin: recorded in the report, every element still verified.
+  const std::string out2 = (dir / "out2").string();
+  const auto r2 = run_cli("pointfold '" + mesh + "' -o '" + out2 + "' --prism-level 4 --max-level 8 --phase-one-level 3 " +
+                          "--split-margin 0.0625 -q --report '" + out2 + "/report.json'");
+  ASSERT_EQ(r2.exit_code, 0) << r2.output;
+  std::ifstream in2(out2 + "/report.json");
+  const auto report2 = nlohmann::json::parse(in2);
+  EXPECT_EQ(report2["options"]["split_margin"].get<double>(), 0.0625);
+  EXPECT_EQ(report2["verification"]["valid_elements"], faces);
 }
 
 TEST(PointfoldCli, RejectsNonTriangleMeshesAndBadOptions) {
@@ -48,5 +58,6 @@ TEST(PointfoldCli, RejectsNonTriangleMeshesAndBadOptions) {
   ASSERT_EQ(run_cli("generate shell-roof -r 2 -o '" + tri + "' -q").exit_code, 0);
   EXPECT_EQ(run_cli("pointfold '" + tri + "' -o '" + (dir / "o2").string() + "' --isf 50,20").exit_code, 2);
   EXPECT_EQ(run_cli("pointfold '" + tri + "' -o '" + (dir / "o3").string() + "' --memory 5X").exit_code, 2);
-  for (const char* name : {"o", "o2", "o3"}) EXPECT_FALSE(std::filesystem::exists(dir / name)) << "no partial output";
+  EXPECT_EQ(run_cli("pointfold '" + tri + "' -o '" + (dir / "o4").string() + "' --split-margin -1").exit_code, 2);
+  for (const char* name : {"o", "o2", "o3", "o4"}) EXPECT_FALSE(std::filesystem::exists(dir / name)) << "no partial output";
 }
