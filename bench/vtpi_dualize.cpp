@@ -5,8 +5,8 @@
 // with E_pos + E_norm, 1300 s with higher fairing. Neither mesh is in ../shared/data: a
 // decocube of 968 triangles is generated (facet/core/generators.h; the same implicit model,
 // not the same triangulation), and closed meshes of the same sizes stand in (helmet, anchor,
-// rotor ~1000 triangles; elk, couplingdown ~3300-3700 triangles). The weights of those runs are not given; the configurations here are
-// ours and printed with every row:
+// rotor ~1000 triangles; elk, couplingdown ~3300-3700 triangles). The weights of those runs are
+// not given; the configurations here are ours and printed with every row:
 //   pos        w_pos 1
 //   pos+norm   w_pos 1, w_norm 0.1
 //   pos+fair   w_pos 1, w_norm 0.1, w_fair 0.1

@@ -1,5 +1,6 @@
 // Built-in shapes meshed from implicit surfaces with CGAL's surface mesher (Boissonnat-Oudot
-// Delaunay refinement). The only translation unit of facet_core using CGAL's Surface_mesher.
+// Delaunay refinement) and isotropic remeshing. The only translation unit of facet_core using
+// CGAL's Surface_mesher and Polygon_mesh_processing remeshing (they are slow to compile).
 #include <CGAL/Complex_2_in_triangulation_3.h>
 #include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
 #include <CGAL/Implicit_surface_3.h>
