@@ -17,7 +17,7 @@ struct PointfoldOptions {
   std::string input, output_dir;
   double height = -1, height_rel = 0.2, tolerance = -1, tolerance_rel = 0.02;
   bool no_cp = false;
-  double centricity = -1;
+  double centricity = -1, centricity_rel = -1;
   std::string center = "incenter";
   std::vector<double> isf;
   std::string memory = "2G";
@@ -82,7 +82,7 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
   ro.validity.height = o.height > 0 ? o.height : o.height_rel * stats.mean_edge_length;
   ro.validity.tolerance = o.tolerance >= 0 ? o.tolerance : o.tolerance_rel * ro.validity.height;
   ro.validity.collision_prevention = !o.no_cp;
-  ro.validity.centricity_radius = o.centricity;
+  ro.validity.centricity_radius = o.centricity_rel >= 0 ? o.centricity_rel * stats.mean_edge_length : o.centricity;
   ro.validity.center = o.center == "barycenter" ? pointfold::TriangleCenter::Barycenter : pointfold::TriangleCenter::Incenter;
   if (!o.isf.empty()) {
     ro.validity.isf = true;
@@ -251,7 +251,7 @@ void register_pointfold(CLI::App& app) {
       "Examples:\n"
       "  facet pointfold roof.obj -o roof_folded\n"
       "  facet pointfold roof.obj -o out --isf 20,50 --report out/report.json\n"
-      "  facet pointfold roof.obj -o out --centricity 0.05 --center barycenter");
+      "  facet pointfold roof.obj -o out --centricity-rel 0.1 --center barycenter");
   sub->add_option("mesh", o->input, "Triangle mesh (the design)")->required();
   sub->add_option("-o,--output", o->output_dir, "Output folder")->required();
   sub->add_option("--height", o->height, "Apex height (absolute)")->check(CLI::PositiveNumber);
@@ -259,7 +259,12 @@ void register_pointfold(CLI::App& app) {
   sub->add_option("--tolerance", o->tolerance, "Height tolerance (absolute)")->check(CLI::NonNegativeNumber);
   sub->add_option("--tolerance-rel", o->tolerance_rel, "Height tolerance relative to the height (default 0.02)")->check(CLI::NonNegativeNumber);
   sub->add_flag("--no-collision-prevention", o->no_cp, "Plain base-orthogonal side clipping instead of CP");
-  sub->add_option("--centricity", o->centricity, "CC: apex within this distance of the centre's normal line")->check(CLI::NonNegativeNumber);
+  auto* cc = sub->add_option("--centricity", o->centricity, "CC: apex within this distance of the centre's normal line")
+                 ->check(CLI::NonNegativeNumber);
+  sub->add_option("--centricity-rel", o->centricity_rel,
+                  "CC radius relative to the mean edge length (e.g. 0.05; Table 7.1 does not state its radius)")
+      ->check(CLI::NonNegativeNumber)
+      ->excludes(cc);
   sub->add_option("--center", o->center, "CC centre")->check(CLI::IsMember({"incenter", "barycenter"}));
   sub->add_option("--isf", o->isf, "ISF draw-angle range MIN,MAX in degrees (e.g. 20,50)")->delimiter(',')->expected(2);
   sub->add_option("--memory", o->memory, "Budget for the resident set (e.g. 2G, 500M): phase I depth, kept octree nodes, geometry cache");

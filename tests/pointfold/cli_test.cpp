@@ -45,6 +45,16 @@ TEST(PointfoldCli, WritesVerifiedOutputs) {
   const auto report2 = nlohmann::json::parse(in2);
   EXPECT_EQ(report2["options"]["split_margin"].get<double>(), 0.0625);
   EXPECT_EQ(report2["verification"]["valid_elements"], faces);
+  // --centricity-rel: the radius is that fraction of the mean edge length, every element valid.
+  const std::string out3 = (dir / "out3").string();
+  const auto r3 = run_cli("pointfold '" + mesh + "' -o '" + out3 + "' --prism-level 4 --max-level 8 --phase-one-level 3 " +
+                          "--centricity-rel 0.1 -q --report '" + out3 + "/report.json'");
+  ASSERT_EQ(r3.exit_code, 0) << r3.output;
+  std::ifstream in3(out3 + "/report.json");
+  const auto report3 = nlohmann::json::parse(in3);
+  const double mean_edge = report3["input"]["statistics"]["mean_edge_length"].get<double>();
+  EXPECT_NEAR(report3["options"]["centricity_radius"].get<double>(), 0.1 * mean_edge, 1e-12 * mean_edge);
+  EXPECT_EQ(report3["verification"]["valid_elements"], faces);
 }
 
 TEST(PointfoldCli, RejectsNonTriangleMeshesAndBadOptions) {
@@ -59,5 +69,6 @@ TEST(PointfoldCli, RejectsNonTriangleMeshesAndBadOptions) {
   EXPECT_EQ(run_cli("pointfold '" + tri + "' -o '" + (dir / "o2").string() + "' --isf 50,20").exit_code, 2);
   EXPECT_EQ(run_cli("pointfold '" + tri + "' -o '" + (dir / "o3").string() + "' --memory 5X").exit_code, 2);
   EXPECT_EQ(run_cli("pointfold '" + tri + "' -o '" + (dir / "o4").string() + "' --split-margin -1").exit_code, 2);
-  for (const char* name : {"o", "o2", "o3", "o4"}) EXPECT_FALSE(std::filesystem::exists(dir / name)) << "no partial output";
+  EXPECT_EQ(run_cli("pointfold '" + tri + "' -o '" + (dir / "o5").string() + "' --centricity 0.1 --centricity-rel 0.1").exit_code, 2);
+  for (const char* name : {"o", "o2", "o3", "o4", "o5"}) EXPECT_FALSE(std::filesystem::exists(dir / name)) << "no partial output";
 }
