@@ -8,6 +8,7 @@
 //
 // Usage: facet_bench_pointfold_rationalize [MESH | shell-roof:ROWS ...] [--configs cp,isf,cc]
 //                                          [--search-budget N] [--memory-mib M] [--split-margin R]
+//                                          [--cc-rel F]  (CC radius F x mean edge, default 0.05)
 // Default: arch/dos_tri_dome.obj, arch/rgs_Taut.ply (../shared/data) and shell-roof:14 (468 faces).
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -49,15 +50,20 @@ double cpu_seconds() {
   return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-int run(const std::string& spec, const Config& c, std::uint64_t budget, std::uint64_t memory, double split_margin) {
+struct Settings {
+  std::uint64_t budget = 2000, memory = 0;
+  double split_margin = 0, cc_rel = 0.05;
+};
+
+int run(const std::string& spec, const Config& c, const Settings& s) {
   const PolyMesh mesh = load(spec);
   pointfold::RationalizeOptions o;
   o.validity.height = 0.2 * mean_edge_length(mesh);
   o.validity.tolerance = 0.02 * o.validity.height;
-  o.search_budget = budget;
-  o.split_margin = split_margin;
-  if (memory) o.memory_budget = memory;
-  if (c.cc) o.validity.centricity_radius = 0.05 * mean_edge_length(mesh);
+  o.search_budget = s.budget;
+  o.split_margin = s.split_margin;
+  if (s.memory) o.memory_budget = s.memory;
+  if (c.cc) o.validity.centricity_radius = s.cc_rel * mean_edge_length(mesh);
   Stopwatch clock;
   double field_seconds = 0;
   if (c.isf) {
@@ -92,15 +98,15 @@ int run(const std::string& spec, const Config& c, std::uint64_t budget, std::uin
 int main(int argc, char** argv) {
   std::vector<std::string> meshes;
   std::vector<Config> configs;
-  std::uint64_t budget = 2000, memory = 0;
-  double split_margin = 0;
+  Settings settings;
   std::string config_list = "cp,isf,cc";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--configs" && i + 1 < argc) config_list = argv[++i];
-    else if (a == "--search-budget" && i + 1 < argc) budget = std::strtoull(argv[++i], nullptr, 10);
-    else if (a == "--split-margin" && i + 1 < argc) split_margin = std::strtod(argv[++i], nullptr);
-    else if (a == "--memory-mib" && i + 1 < argc) memory = std::strtoull(argv[++i], nullptr, 10) << 20;
+    else if (a == "--search-budget" && i + 1 < argc) settings.budget = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--split-margin" && i + 1 < argc) settings.split_margin = std::strtod(argv[++i], nullptr);
+    else if (a == "--memory-mib" && i + 1 < argc) settings.memory = std::strtoull(argv[++i], nullptr, 10) << 20;
+    else if (a == "--cc-rel" && i + 1 < argc) settings.cc_rel = std::strtod(argv[++i], nullptr);
     else meshes.push_back(a);
   }
   if (meshes.empty()) meshes = {"arch/dos_tri_dome.obj", "arch/rgs_Taut.ply", "shell-roof:14"};
@@ -119,7 +125,7 @@ int main(int argc, char** argv) {
       const pid_t pid = fork();
       if (pid == 0) {
         try {
-          std::_Exit(run(m, c, budget, memory, split_margin));
+          std::_Exit(run(m, c, settings));
         } catch (const std::exception& e) {
           std::fprintf(stderr, "%s: %s\n", m.c_str(), e.what());
           std::_Exit(2);

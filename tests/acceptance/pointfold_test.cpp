@@ -184,10 +184,28 @@ TEST(AcceptancePointfold, RuledShellWithCollisionPrevention) {
   EXPECT_GE(r.gain, 0.95);
 }
 
-// A mesh in Table 7.1's size range (249-1038 triangles); its CP and CP+ISF runs take minutes and
-// are in the benchmark.
+// Meshes in Table 7.1's size range (249-1038 triangles) and above it (the dissertation's code
+// was limited to about 2000 elements); each run takes 10-40 s of CPU (the benchmark has more).
+TEST(AcceptancePointfold, TautWithCollisionPrevention) {
+  if (test::data_dir().empty()) GTEST_SKIP() << "../shared/data is absent";
+  const FoldRun r = run_and_verify("arch/rgs_Taut.ply", "", 0, false);
+  EXPECT_GE(r.gain, 0.95);
+}
+
 TEST(AcceptancePointfold, TautWithCollisionPreventionAndCentricity) {
   if (test::data_dir().empty()) GTEST_SKIP() << "../shared/data is absent";
   const FoldRun r = run_and_verify("arch/rgs_Taut.ply", "", 0.05, false);
+  EXPECT_GE(r.gain, 0.87);
+}
+
+TEST(AcceptancePointfold, CreaseShellWithCollisionPreventionAndIsf) {
+  if (test::data_dir().empty()) GTEST_SKIP() << "../shared/data is absent";
+  const FoldRun r = run_and_verify("arch/gdl_CreaseShell.ply", " --isf 20,50", 0, true);
+  EXPECT_GE(r.gain, 0.96);
+}
+
+TEST(AcceptancePointfold, BlobWithCollisionPreventionAndCentricity) {
+  if (test::data_dir().empty()) GTEST_SKIP() << "../shared/data is absent";
+  const FoldRun r = run_and_verify("arch/rgs_Blob.ply", "", 0.05, false);  // 1409 triangles
   EXPECT_GE(r.gain, 0.87);
 }
