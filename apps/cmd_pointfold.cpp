@@ -24,6 +24,7 @@ struct PointfoldOptions {
   int max_level = 15, prism_level = 7, phase_one_level = 5;
   std::uint64_t search_budget = 2000;
   double split_margin = 0;
+  int dissolve_max = 3;
   CommonOptions common;
 };
 
@@ -95,6 +96,7 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
   ro.phase_one_max_level = o.phase_one_level;
   ro.search_budget = o.search_budget;
   ro.split_margin = o.split_margin;
+  ro.dissolve_max = o.dissolve_max;
   report["input"] = {{"file", o.input}, {"statistics", to_json(stats)}};
   report["options"] = {{"height", ro.validity.height},
                        {"tolerance", ro.validity.tolerance},
@@ -107,7 +109,8 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
                        {"prism_level", ro.prism_level},
                        {"phase_one_max_level", ro.phase_one_max_level},
                        {"search_budget", ro.search_budget},
-                       {"split_margin", ro.split_margin}};
+                       {"split_margin", ro.split_margin},
+                       {"dissolve_max", ro.dissolve_max}};
 
   Progress progress = stderr_progress("pointfold", o.common);
   if (ro.validity.isf) {
@@ -207,6 +210,7 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
                       {"peak_associations", result.peak_associations},
                       {"greedy_rounds", result.greedy_rounds},
                       {"leftover_dies", result.leftover_dies},
+                      {"dissolved_dies", result.dissolved_dies},
                       {"prism_geometries", result.prism_geometries},
                       {"geometry_cache_generations", result.cache_generations},
                       {"geometry_cache_peak_entries", result.peak_cache_entries},
@@ -234,7 +238,8 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
                        {"phase_two_s", result.seconds_phase_two},
                        {"phase_two_candidates_s", result.seconds_candidates},
                        {"phase_two_expansions_s", result.seconds_expansions},
-                       {"leftover_pass_s", result.seconds_leftovers}};
+                       {"leftover_pass_s", result.seconds_leftovers},
+                       {"dissolve_s", result.seconds_dissolve}};
   std::ostringstream line;
   line << "facet pointfold: " << result.elements.size() << " elements, " << result.dies.size() << " dies (" << singletons
        << " of one triangle, " << custom << " custom), gain " << std::setprecision(3) << 100 * result.gain << "%; wrote " << o.output_dir;
@@ -277,6 +282,10 @@ void register_pointfold(CLI::App& app) {
                   "Split a sub-prism only where its enclosure's margin exceeds this fraction of the cells "
                   "(0: in step with the octree, as Section 7.2; default 0)")
       ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--dissolve", o->dissolve_max,
+                  "After the greedy cover, dissolve dies of at most N triangles whose triangles can all join other "
+                  "dies (0: off; default 3)")
+      ->check(CLI::Range(0, 1000000));
   add_common_options(*sub, o->common);
   sub->callback([o] { run("pointfold", o->common, [&](json& report) { return run_pointfold(*o, report); }); });
 }

@@ -4,11 +4,13 @@
 // memory budget. Each run is a forked child, so that its peak resident set (getrusage) and CPU
 // time are its own. Every result is re-verified (apex angles vs die, valid(T, a)) before it
 // is printed. Columns "own": dies of one triangle (valid singletons); "cust": custom, invalid
-// elements of empty validity volumes.
+// elements of empty validity volumes; "dsl": dies removed by the dissolve post-pass, "dsl s" its time
+// (included in phase II).
 //
 // Usage: facet_bench_pointfold_rationalize [MESH | shell-roof:ROWS ...] [--configs cp,isf,cc]
 //                                          [--search-budget N] [--memory-mib M] [--split-margin R]
 //                                          [--cc-rel F]  (CC radius F x mean edge, default 0.05)
+//                                          [--dissolve N] (post-pass on dies of <= N triangles, default 3)
 // Default: arch/dos_tri_dome.obj, arch/rgs_Taut.ply (../shared/data) and shell-roof:14 (468 faces).
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -53,6 +55,7 @@ double cpu_seconds() {
 struct Settings {
   std::uint64_t budget = 2000, memory = 0;
   double split_margin = 0, cc_rel = 0.05;
+  int dissolve = 3;
 };
 
 int run(const std::string& spec, const Config& c, const Settings& s) {
@@ -62,6 +65,7 @@ int run(const std::string& spec, const Config& c, const Settings& s) {
   o.validity.tolerance = 0.02 * o.validity.height;
   o.search_budget = s.budget;
   o.split_margin = s.split_margin;
+  o.dissolve_max = s.dissolve;
   if (s.memory) o.memory_budget = s.memory;
   if (c.cc) o.validity.centricity_radius = s.cc_rel * mean_edge_length(mesh);
   Stopwatch clock;
@@ -85,9 +89,9 @@ int run(const std::string& spec, const Config& c, const Settings& s) {
   const bool ok = worst <= 1e-9 && invalid == r.empty_volumes.size();
   std::size_t custom = 0, own = 0;
   for (const auto& d : r.dies) custom += d.custom, own += d.singleton;
-  std::printf("%-24s %6zu  %-7s %5zu %4zu %4zu %6.1f%%  %7.1f %8.1f %8.1f %8.1f %8.1f %8.0f  %2d/%2d  %s\n", spec.c_str(),
+  std::printf("%-24s %6zu  %-7s %5zu %4zu %4zu %6.1f%%  %7.1f %8.1f %8.1f %8.1f %8.1f %8.0f  %2d/%2d %4d %6.1f  %s\n", spec.c_str(),
               mesh.n_faces(), c.name.c_str(), r.dies.size(), own, custom, 100 * r.gain, field_seconds, r.seconds_phase_one,
-              r.seconds_phase_two, wall, cpu, peak_memory_mib(), r.phase_one_levels, r.deepest_level,
+              r.seconds_phase_two, wall, cpu, peak_memory_mib(), r.phase_one_levels, r.deepest_level, r.dissolved_dies, r.seconds_dissolve,
               ok ? "verified" : "VERIFICATION FAILED");
   std::fflush(stdout);
   return ok ? 0 : 1;
@@ -107,6 +111,7 @@ int main(int argc, char** argv) {
     else if (a == "--split-margin" && i + 1 < argc) settings.split_margin = std::strtod(argv[++i], nullptr);
     else if (a == "--memory-mib" && i + 1 < argc) settings.memory = std::strtoull(argv[++i], nullptr, 10) << 20;
     else if (a == "--cc-rel" && i + 1 < argc) settings.cc_rel = std::strtod(argv[++i], nullptr);
+    else if (a == "--dissolve" && i + 1 < argc) settings.dissolve = std::atoi(argv[++i]);
     else meshes.push_back(a);
   }
   if (meshes.empty()) meshes = {"arch/dos_tri_dome.obj", "arch/rgs_Taut.ply", "shell-roof:14"};
@@ -116,8 +121,8 @@ int main(int argc, char** argv) {
     if (!std::strcmp(name, "isf")) configs.push_back({"CP+ISF", true, false});
     if (!std::strcmp(name, "cc")) configs.push_back({"CP+CC", false, true});
   }
-  std::printf("%-24s %6s  %-7s %5s %4s %4s %7s  %7s %8s %8s %8s %8s %8s  %5s\n", "mesh", "faces", "constr", "dies", "own", "cust",
-              "gain", "field s", "phase I", "phase II", "wall s", "CPU s", "peak MiB", "lv");
+  std::printf("%-24s %6s  %-7s %5s %4s %4s %7s  %7s %8s %8s %8s %8s %8s  %5s %4s %6s\n", "mesh", "faces", "constr", "dies", "own", "cust",
+              "gain", "field s", "phase I", "phase II", "wall s", "CPU s", "peak MiB", "lv", "dsl", "dsl s");
   int failures = 0;
   for (const auto& m : meshes)
     for (const auto& c : configs) {

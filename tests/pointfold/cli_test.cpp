@@ -36,6 +36,8 @@ TEST(PointfoldCli, WritesVerifiedOutputs) {
   std::getline(dies, line);
   EXPECT_EQ(line, "die,alpha0_deg,alpha1_deg,alpha2_deg,elements");
   EXPECT_EQ(report["options"]["split_margin"].get<double>(), 0.0);  // in step with the octree by default
+  EXPECT_EQ(report["options"]["dissolve_max"].get<int>(), 3);       // the post-pass is on by default
+  EXPECT_GE(report["result"]["dissolved_dies"].get<int>(), 0);
   // --split-margin: recorded in the report, every element still verified.
   const std::string out2 = (dir / "out2").string();
   const auto r2 = run_cli("pointfold '" + mesh + "' -o '" + out2 + "' --prism-level 4 --max-level 8 --phase-one-level 3 " +
@@ -70,5 +72,6 @@ TEST(PointfoldCli, RejectsNonTriangleMeshesAndBadOptions) {
   EXPECT_EQ(run_cli("pointfold '" + tri + "' -o '" + (dir / "o3").string() + "' --memory 5X").exit_code, 2);
   EXPECT_EQ(run_cli("pointfold '" + tri + "' -o '" + (dir / "o4").string() + "' --split-margin -1").exit_code, 2);
   EXPECT_EQ(run_cli("pointfold '" + tri + "' -o '" + (dir / "o5").string() + "' --centricity 0.1 --centricity-rel 0.1").exit_code, 2);
-  for (const char* name : {"o", "o2", "o3", "o4", "o5"}) EXPECT_FALSE(std::filesystem::exists(dir / name)) << "no partial output";
+  EXPECT_EQ(run_cli("pointfold '" + tri + "' -o '" + (dir / "o6").string() + "' --dissolve -1").exit_code, 2);
+  for (const char* name : {"o", "o2", "o3", "o4", "o5", "o6"}) EXPECT_FALSE(std::filesystem::exists(dir / name)) << "no partial output";
 }

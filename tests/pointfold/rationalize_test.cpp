@@ -530,3 +530,32 @@ TEST(Rationalize, LeftoverPassCoversAreVerifiedAndNoWorse) {
     EXPECT_LE(r.dies.size(), c.previous_dies) << c.rows << " rows";
   }
 }
+
+TEST(Rationalize, DissolvingSmallDiesNeverAddsAndKeepsEveryElementValid) {
+  // Under a tight centricity constraint the capped greedy rounds leave small dies; the post-pass
+  // may only remove dies, and its result is checked here from scratch: every face in exactly one
+  // die, every element valid with fresh volumes, its apex angles equal to its die's.
+  const PolyMesh roof = generate::shell_roof(4);
+  RationalizeOptions o = small_options(roof, 5, 12, 3);
+  o.validity.centricity_radius = 0.03 * mean_edge_length(roof);
+  o.dissolve_max = 0;
+  const auto plain = rationalize(roof, o, Progress::none());
+  o.dissolve_max = 3;
+  const auto r = rationalize(roof, o, Progress::none());
+  EXPECT_GT(r.dissolved_dies, 0) << "the test must exercise the post-pass";
+  EXPECT_EQ(r.dies.size() + r.dissolved_dies, plain.dies.size());
+  const auto volumes = validity_volumes(roof, o.validity);
+  std::vector<int> seen(roof.n_faces(), 0);
+  for (std::size_t d = 0; d < r.dies.size(); ++d)
+    for (const int f : r.dies[d].elements) {
+      ++seen[f];
+      const Element& e = r.elements[f];
+      EXPECT_EQ(e.die, static_cast<int>(d));
+      EXPECT_TRUE(volumes[f].valid(e.apex)) << "face " << f;
+      const auto a = apex_angles(volumes[f].base.rotated(e.ordering), e.apex);
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k], r.dies[d].angles[k], 1e-9) << "face " << f;
+    }
+  for (const int s : seen) EXPECT_EQ(s, 1);
+  std::printf("shell-roof 4, CC: %zu dies without the post-pass, %zu with (%d dissolved)\n", plain.dies.size(), r.dies.size(),
+              r.dissolved_dies);
+}

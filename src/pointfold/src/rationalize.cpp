@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <atomic>
 #include <cmath>
 #include <memory>
@@ -163,6 +164,11 @@ class Rationalizer {
     clock.restart();
     phase_two(result);
     finish_singletons(result);
+    if (options_.dissolve_max > 0) {
+      Stopwatch dissolve_clock;
+      dissolve_small_dies(result);
+      result.seconds_dissolve = dissolve_clock.seconds();
+    }
     result.seconds_phase_two = clock.seconds();
     result.deepest_level = std::max(result.deepest_level, result.phase_one_levels);
     result.gain = n ? double(n - result.dies.size()) / double(n) : 0;
@@ -838,6 +844,149 @@ class Rationalizer {
       ++result.leftover_dies;
       add_die(result, cover, done);
     }
+  }
+
+  // --------------------------------------------------------------------------- dissolving
+
+  /// A trihedron valid on every face of `faces` (sorted, distinct, non-empty VVs), by a
+  /// depth-first search of the octree restricted to their sub-prisms that visits only cells
+  /// all of them reach (refine() drops the others), trying each cell's centre and the seeds of
+  /// their parachutes inside it; at most `max_visits` cells. The elements are exactly
+  /// validated (P3P, valid) like every cover of the search.
+  bool common_trihedron(const std::vector<int>& faces, AngleTriplet& trihedron, std::vector<Element>& elements,
+                        std::uint64_t max_visits, std::uint64_t& visits) const {
+    Cell root;
+    for (const int f : faces)
+      for (int o = 0; o < 3; ++o) {
+        PrismRef ref{static_cast<std::uint32_t>(first_parachute_[f] + o), 0, 0};
+        if (!active(ref)) continue;
+        ref.split = options_.prism_level > 0 && splits(geometry(ref).margin, 0.5 * root_size_);
+        root.prisms.push_back(ref);
+      }
+    root.triangles = count_triangles(root.prisms);
+    const int need = static_cast<int>(faces.size());
+    std::vector<std::pair<int, int>> pairs;
+    for (const int f : faces)
+      for (int o = 0; o < 3; ++o) pairs.emplace_back(f, first_parachute_[f] + o);
+    const std::uint64_t first = visits;
+    std::function<bool(const Cell&)> visit = [&](const Cell& cell) {
+      if (cell.triangles < need || visits - first >= max_visits) return false;
+      ++visits;
+      Vec3 lo, hi;
+      cell_box(cell, lo, hi);
+      const Vec3 c = 0.5 * (lo + hi);
+      std::vector<AngleTriplet> candidates{{c[0], c[1], c[2]}};
+      for (const auto& [f, para] : pairs) {
+        const Vec3& q = seeds_[para];
+        if (seed_valid_[para] && (q.array() >= lo.array()).all() && (q.array() < hi.array()).all())
+          candidates.push_back({q[0], q[1], q[2]});
+      }
+      for (const auto& t : candidates) {
+        auto covered = validly_covered(pairs, t);
+        if (static_cast<int>(covered.size()) == need) {
+          trihedron = t;
+          elements = std::move(covered);
+          return true;
+        }
+      }
+      if (cell.level >= options_.max_level) return false;
+      for (const Cell& child : refine(cell, false, false, need))
+        if (visit(child)) return true;
+      return false;
+    };
+    return visit(root);
+  }
+
+  /// Post-pass (ours, after the greedy set cover): dissolves dies of at most
+  /// options_.dissolve_max triangles, smallest first. Each of a die's triangles t moves to
+  /// another die whose triangles and t still share a trihedron (common_trihedron; that die's
+  /// trihedron and apexes change, every element exactly validated again). Tried: the
+  /// kCandidateDies dies nearest to the trihedra of t's valid samples, if within kReach rad (max
+  /// norm). A die is dropped only if all its triangles moved. The greedy rounds miss such
+  /// merges where their effort cap stopped first or no cell centre or seed fell into the common
+  /// part of the AVVs. Never adds a die. Effort: joins only dies of fewer than kLargestJoined
+  /// triangles (a search refines every sub-prism of all of them), at most kVisits cells per
+  /// search and a quarter of phase II's visits in all.
+  void dissolve_small_dies(RationalizeResult& result) {
+    constexpr int kCandidateDies = 8;
+    constexpr std::uint64_t kVisits = 4000;
+    constexpr std::size_t kLargestJoined = 16;
+    constexpr double kReach = 0.05;
+    const std::uint64_t budget = cells_visited_ / 4;
+    std::uint64_t visits = 0;
+    std::fill(covered_.begin(), covered_.end(), 0);  // refine() must see every face's prisms
+    std::vector<Die>& dies = result.dies;
+    std::vector<char> alive(dies.size(), 1);
+    std::vector<int> order(dies.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return dies[a].elements.size() < dies[b].elements.size(); });
+    for (const int d : order) {
+      if (visits >= budget) break;
+      if (!alive[d] || dies[d].custom || static_cast<int>(dies[d].elements.size()) > options_.dissolve_max) continue;
+      // Tentative moves on copies: committed only if every triangle of d found a die.
+      std::unordered_map<int, Die> changed;
+      std::unordered_map<int, std::vector<Element>> changed_elements;
+      bool all = true;
+      for (const int t : dies[d].elements) {
+        // Trihedra of t's valid samples (all orderings): dies far from all of them are skipped.
+        std::vector<AngleTriplet> samples;
+        for (const Vec3& a : valid_samples(volumes_[t], prisms_[t]))
+          for (int o = 0; o < 3; ++o) samples.push_back(apex_angles(parachutes_[first_parachute_[t] + o].ordered_base, a));
+        std::vector<std::pair<double, int>> near;
+        for (std::size_t e = 0; e < dies.size(); ++e)
+          if (alive[e] && static_cast<int>(e) != d && !dies[e].custom) {
+            const Die& now = changed.count(e) ? changed[e] : dies[e];
+            if (now.elements.size() >= kLargestJoined) continue;
+            const AngleTriplet& at = now.angles;
+            double dist = std::numeric_limits<double>::infinity();
+            for (const auto& q : samples) {
+              double m = 0;
+              for (int k = 0; k < 3; ++k) m = std::max(m, std::abs(q[k] - at[k]));
+              dist = std::min(dist, m);
+            }
+            if (dist <= kReach) near.emplace_back(dist, static_cast<int>(e));
+          }
+        std::sort(near.begin(), near.end());
+        if (static_cast<int>(near.size()) > kCandidateDies) near.resize(kCandidateDies);
+        bool moved = false;
+        for (const auto& [dist, e] : near) {
+          std::vector<int> faces = changed.count(e) ? changed[e].elements : dies[e].elements;
+          faces.push_back(t);
+          std::sort(faces.begin(), faces.end());
+          if (visits >= budget) break;
+          AngleTriplet trihedron{};
+          std::vector<Element> elements;
+          if (!common_trihedron(faces, trihedron, elements, kVisits, visits)) continue;
+          Die merged;
+          merged.angles = trihedron;
+          merged.elements = faces;
+          changed[e] = merged;
+          changed_elements[e] = std::move(elements);
+          moved = true;
+          break;
+        }
+        if (!moved) {
+          all = false;
+          break;
+        }
+      }
+      if (!all) continue;
+      alive[d] = 0;
+      for (auto& [e, die] : changed) {
+        dies[e].angles = die.angles;
+        dies[e].elements = die.elements;
+        dies[e].singleton = false;
+        for (Element el : changed_elements[e]) result.elements[el.face] = el;
+      }
+      ++result.dissolved_dies;
+    }
+    // Renumber the surviving dies (in their order) and the elements' die ids.
+    std::vector<Die> kept;
+    for (std::size_t d = 0; d < dies.size(); ++d)
+      if (alive[d]) kept.push_back(std::move(dies[d]));
+    dies = std::move(kept);
+    for (std::size_t d = 0; d < dies.size(); ++d)
+      for (const int f : dies[d].elements) result.elements[f].die = static_cast<int>(d);
   }
 
   /// Triangles no shared die covers get their own die: a valid apex of their VV

@@ -41,6 +41,10 @@ struct RationalizeOptions {
   /// images). Changes the associations, hence possibly the dies; cuts the enclosures computed
   /// where many parachutes cross the same cells (large designs of similar triangles).
   double split_margin = 0;
+  /// Post-pass (ours): dies of at most this many triangles are dissolved where each of their
+  /// triangles can join another die (a restricted octree search finds a trihedron valid on
+  /// that die's triangles and it; every element validated exactly). 0: off.
+  int dissolve_max = 3;
 };
 
 /// One point-folded element: the pyramid over input face `face`.
@@ -75,6 +79,7 @@ struct RationalizeResult {
   std::uint64_t peak_associations = 0;
   int greedy_rounds = 0;
   int leftover_dies = 0;          ///< shared dies found by pairing the octree search's leftovers directly
+  int dissolved_dies = 0;         ///< dies removed by the post-pass (their triangles joined other dies)
   std::uint64_t prism_geometries = 0;  ///< sub-prism enclosures computed
   std::uint64_t cache_generations = 0; ///< times the full geometry cache was cleared
   std::uint64_t peak_cache_entries = 0;
@@ -95,7 +100,7 @@ struct RationalizeResult {
     double seconds = 0;
   };
   std::vector<Round> rounds;
-  double seconds_volumes = 0, seconds_phase_one = 0, seconds_phase_two = 0;
+  double seconds_volumes = 0, seconds_phase_one = 0, seconds_phase_two = 0, seconds_dissolve = 0;
 };
 
 /// Runs the rationalization on a triangle mesh (throws TopologyError for other faces).
