@@ -851,10 +851,11 @@ class Rationalizer {
   /// A trihedron valid on every face of `faces` (sorted, distinct, non-empty VVs), by a
   /// depth-first search of the octree restricted to their sub-prisms that visits only cells
   /// all of them reach (refine() drops the others), trying each cell's centre and the seeds of
-  /// their parachutes inside it; at most `max_visits` cells. The elements are exactly
+  /// their parachutes inside it; at most `max_visits` cells and `max_octant_tests` sub-prism x
+  /// octant tests (the cost of a visit where the VVs are large, e.g. under CP). The elements are exactly
   /// validated (P3P, valid) like every cover of the search.
   bool common_trihedron(const std::vector<int>& faces, AngleTriplet& trihedron, std::vector<Element>& elements,
-                        std::uint64_t max_visits, std::uint64_t& visits) const {
+                        std::uint64_t max_visits, std::uint64_t max_octant_tests, std::uint64_t& visits) const {
     Cell root;
     for (const int f : faces)
       for (int o = 0; o < 3; ++o) {
@@ -868,9 +869,11 @@ class Rationalizer {
     std::vector<std::pair<int, int>> pairs;
     for (const int f : faces)
       for (int o = 0; o < 3; ++o) pairs.emplace_back(f, first_parachute_[f] + o);
-    const std::uint64_t first = visits;
+    const std::uint64_t first = visits, first_octant_tests = octant_tests_;
     std::function<bool(const Cell&)> visit = [&](const Cell& cell) {
-      if (cell.triangles < need || visits - first >= max_visits) return false;
+      if (cell.triangles < need || visits - first >= max_visits ||
+          octant_tests_.load(std::memory_order_relaxed) - first_octant_tests >= max_octant_tests)
+        return false;
       ++visits;
       Vec3 lo, hi;
       cell_box(cell, lo, hi);
@@ -905,11 +908,14 @@ class Rationalizer {
   /// norm). A die is dropped only if all its triangles moved. The greedy rounds miss such
   /// merges where their effort cap stopped first or no cell centre or seed fell into the common
   /// part of the AVVs. Never adds a die. Effort: joins only dies of fewer than kLargestJoined
-  /// triangles (a search refines every sub-prism of all of them), at most kVisits cells per
-  /// search and a quarter of phase II's visits in all.
+  /// triangles (a search refines every sub-prism of all of them), at most kVisits cells and
+  /// kOctantTests octant tests per search (every successful search measured on the Boonie
+  /// designs under CC needed at most 30,000; failing ones under CP needed 300,000-780,000 for a
+  /// few hundred cells), and a quarter of phase II's visits in all.
   void dissolve_small_dies(RationalizeResult& result) {
     constexpr int kCandidateDies = 8;
     constexpr std::uint64_t kVisits = 4000;
+    constexpr std::uint64_t kOctantTests = 50000;
     constexpr std::size_t kLargestJoined = 16;
     constexpr double kReach = 0.05;
     const std::uint64_t budget = cells_visited_ / 4;
@@ -956,7 +962,8 @@ class Rationalizer {
           if (visits >= budget) break;
           AngleTriplet trihedron{};
           std::vector<Element> elements;
-          if (!common_trihedron(faces, trihedron, elements, kVisits, visits)) continue;
+          const bool found = common_trihedron(faces, trihedron, elements, kVisits, kOctantTests, visits);
+          if (!found) continue;
           Die merged;
           merged.angles = trihedron;
           merged.elements = faces;
