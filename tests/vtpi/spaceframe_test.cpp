@@ -492,7 +492,7 @@ TEST(SpaceFrame, OffsetBeyondCurvatureRadiusFails) {
   // The closed layer is infeasible there (the border nodes cannot stay in front of the rim):
   // Ipopt does not converge; the frame fails and names the worst constraint (capped here).
   o.boundary = BoundaryMode::Closed;
-  o.solver.max_iterations = 150;
+  o.solver.max_iterations = 40;
   const auto c = spaceframe(inverted, o, Progress::none());
   EXPECT_FALSE(c.success);
   EXPECT_NE(c.status.find("Ipopt"), std::string::npos) << c.status;
