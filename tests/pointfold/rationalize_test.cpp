@@ -34,6 +34,27 @@ RationalizeOptions small_options(const PolyMesh& mesh, int prism_level, int max_
 }
 
 /// A random cell of the octree (corner in [-1.5, 1.5]^3, size 0.05..0.55) as its eight octants.
+/// Independent check of a rationalization (volumes rebuilt here, the angle map evaluated here):
+/// every face in exactly one die, each element's die id, validity flag and validity (for every
+/// die that is not custom), and its apex angles equal to its die's to 1e-9 rad.
+void expect_verified_cover(const PolyMesh& mesh, const RationalizeOptions& o, const RationalizeResult& r) {
+  const auto volumes = validity_volumes(mesh, o.validity, o.face_heights);
+  std::vector<int> seen(mesh.n_faces(), 0);
+  for (std::size_t d = 0; d < r.dies.size(); ++d)
+    for (const int f : r.dies[d].elements) {
+      ++seen[f];
+      const Element& e = r.elements[f];
+      EXPECT_EQ(e.die, static_cast<int>(d));
+      EXPECT_EQ(e.valid, volumes[f].valid(e.apex)) << "face " << f;
+      if (!r.dies[d].custom) {
+        EXPECT_TRUE(volumes[f].valid(e.apex)) << "face " << f;
+      }
+      const auto angles = apex_angles(volumes[f].base.rotated(e.ordering), e.apex);
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(angles[k], r.dies[d].angles[k], 1e-9) << "face " << f;
+    }
+  for (const int k : seen) EXPECT_EQ(k, 1);
+}
+
 void random_octants(std::mt19937_64& rng, std::array<Vec3, 8>& lo, std::array<Vec3, 8>& hi) {
   std::uniform_real_distribution<double> u(-1, 1);
   const Vec3 corner(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
@@ -511,21 +532,7 @@ TEST(Rationalize, LeftoverPassCoversAreVerifiedAndNoWorse) {
     if (c.radius > 0) o.validity.centricity_radius = c.radius * mean_edge_length(roof);
     o.search_budget = 1;
     const auto r = rationalize(roof, o, Progress::none());
-    const auto volumes = validity_volumes(roof, o.validity);
-    std::vector<int> seen(roof.n_faces(), 0);
-    for (std::size_t d = 0; d < r.dies.size(); ++d)
-      for (int f : r.dies[d].elements) {
-        ++seen[f];
-        const Element& e = r.elements[f];
-        ASSERT_EQ(e.die, static_cast<int>(d));
-        EXPECT_EQ(e.valid, volumes[f].valid(e.apex)) << "face " << f;
-        if (!r.dies[d].custom) {
-          EXPECT_TRUE(volumes[f].valid(e.apex)) << "face " << f;
-        }
-        const auto angles = apex_angles(volumes[f].base.rotated(e.ordering), e.apex);
-        for (int k = 0; k < 3; ++k) EXPECT_NEAR(angles[k], r.dies[d].angles[k], 1e-9) << "face " << f;
-      }
-    for (int k : seen) EXPECT_EQ(k, 1);
+    expect_verified_cover(roof, o, r);
     EXPECT_GE(r.leftover_dies, 1) << c.rows << " rows: the case must exercise the leftover pass";
     EXPECT_LE(r.dies.size(), c.previous_dies) << c.rows << " rows";
   }
@@ -544,18 +551,8 @@ TEST(Rationalize, DissolvingSmallDiesNeverAddsAndKeepsEveryElementValid) {
   const auto r = rationalize(roof, o, Progress::none());
   EXPECT_GT(r.dissolved_dies, 0) << "the test must exercise the post-pass";
   EXPECT_EQ(r.dies.size() + r.dissolved_dies, plain.dies.size());
-  const auto volumes = validity_volumes(roof, o.validity);
-  std::vector<int> seen(roof.n_faces(), 0);
-  for (std::size_t d = 0; d < r.dies.size(); ++d)
-    for (const int f : r.dies[d].elements) {
-      ++seen[f];
-      const Element& e = r.elements[f];
-      EXPECT_EQ(e.die, static_cast<int>(d));
-      EXPECT_TRUE(volumes[f].valid(e.apex)) << "face " << f;
-      const auto a = apex_angles(volumes[f].base.rotated(e.ordering), e.apex);
-      for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k], r.dies[d].angles[k], 1e-9) << "face " << f;
-    }
-  for (const int s : seen) EXPECT_EQ(s, 1);
+  EXPECT_TRUE(r.empty_volumes.empty());  // so every element must be valid
+  expect_verified_cover(roof, o, r);
   std::printf("shell-roof 4, CC: %zu dies without the post-pass, %zu with (%d dissolved)\n", plain.dies.size(), r.dies.size(),
               r.dissolved_dies);
 }
