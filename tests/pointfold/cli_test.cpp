@@ -37,7 +37,9 @@ TEST(PointfoldCli, WritesVerifiedOutputs) {
   EXPECT_EQ(line, "die,alpha0_deg,alpha1_deg,alpha2_deg,elements");
   EXPECT_EQ(report["options"]["split_margin"].get<double>(), 0.0);  // in step with the octree by default
   EXPECT_EQ(report["options"]["dissolve_max"].get<int>(), 3);       // the post-pass is on by default
-  EXPECT_GE(report["result"]["dissolved_dies"].get<int>(), 0);
+  ASSERT_TRUE(report["result"].contains("dissolved_dies"));
+  EXPECT_TRUE(report["result"]["dissolved_dies"].is_number_integer());
+  EXPECT_TRUE(report["timings"].contains("dissolve_s"));
   // --split-margin: recorded in the report, every element still verified.
   const std::string out2 = (dir / "out2").string();
   const auto r2 = run_cli("pointfold '" + mesh + "' -o '" + out2 + "' --prism-level 4 --max-level 8 --phase-one-level 3 " +
