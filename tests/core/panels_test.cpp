@@ -12,6 +12,7 @@
 #include "facet/core/generators.h"
 #include "facet/core/mesh.h"
 #include "facet/core/panels.h"
+#include "panel_checks.h"
 #include "test_support.h"
 
 namespace {
@@ -29,40 +30,6 @@ PolyMesh soup_mesh(const std::vector<Vec3>& points, const std::vector<std::vecto
   return facet::build_polymesh(s, "test");
 }
 
-/// Independent checks of one panel against its face's 3D corners.
-void expect_faithful(const PolyMesh& mesh, const FlatPanel& p) {
-  const auto c = facet::face_corners(mesh, mesh.face_handle(p.face));
-  ASSERT_EQ(c.size(), p.outline.size());
-  double scale = 0;
-  for (const Vec3& a : c) scale = std::max(scale, a.norm());
-  const double eps = 1e-12 * std::max(1.0, scale);
-  // Isometry: every corner-corner distance is kept.
-  for (std::size_t a = 0; a < c.size(); ++a)
-    for (std::size_t b = a + 1; b < c.size(); ++b)
-      EXPECT_NEAR((p.outline[a] - p.outline[b]).norm(), (c[a] - c[b]).norm(), eps) << "face " << p.face;
-  // The frame maps the outline back onto the corners; it is orthonormal and right-handed.
-  for (std::size_t a = 0; a < c.size(); ++a)
-    EXPECT_LE((p.origin + p.outline[a].x() * p.u + p.outline[a].y() * p.v - c[a]).norm(), eps);
-  EXPECT_NEAR(p.u.norm(), 1, 1e-14);
-  EXPECT_NEAR(p.v.norm(), 1, 1e-14);
-  EXPECT_NEAR(p.u.dot(p.v), 0, 1e-14);
-  EXPECT_NEAR((p.u.cross(p.v) - p.normal).norm(), 0, 1e-14);
-  // Front view: the normal is the face's own (its vector area's direction), so not mirrored.
-  Vec3 area_vector = Vec3::Zero();
-  for (std::size_t a = 0; a < c.size(); ++a) area_vector += 0.5 * c[a].cross(c[(a + 1) % c.size()]);
-  EXPECT_NEAR(p.area, area_vector.norm(), eps);
-  EXPECT_GT(area_vector.dot(p.normal), 0);
-  // The rectangle [0, w] x [0, h] encloses the outline and touches all four sides.
-  EXPECT_GE(p.rect_width, p.rect_height - eps);
-  double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
-  for (const Vec2& q : p.outline) x0 = std::min(x0, q.x()), y0 = std::min(y0, q.y()), x1 = std::max(x1, q.x()), y1 = std::max(y1, q.y());
-  EXPECT_NEAR(x0, 0, eps);
-  EXPECT_NEAR(y0, 0, eps);
-  EXPECT_NEAR(x1, p.rect_width, eps);
-  EXPECT_NEAR(y1, p.rect_height, eps);
-  EXPECT_LE(p.min_angle_deg, p.max_angle_deg);
-}
-
 TEST(Panels, CylinderQuadsAreFaithfulRectanglesWithConvexFolds) {
   const PolyMesh mesh = facet::generate::cylinder(24, 8, 1.0, 2.0);
   const PanelSchedule s = facet::panel_schedule(mesh);
@@ -70,7 +37,7 @@ TEST(Panels, CylinderQuadsAreFaithfulRectanglesWithConvexFolds) {
   ASSERT_EQ(s.edges.size(), mesh.n_edges());
   const double chord = 2 * std::sin(M_PI / 24);
   for (const FlatPanel& p : s.panels) {
-    expect_faithful(mesh, p);
+    facet::test::expect_faithful_panel(mesh, p);
     EXPECT_TRUE(p.convex);
     EXPECT_NEAR(p.min_angle_deg, 90, 1e-9);
     EXPECT_NEAR(p.max_angle_deg, 90, 1e-9);
@@ -121,7 +88,7 @@ TEST(Panels, SmallestRectangleIsFoundForTurnedPolygons) {
   }
   const PolyMesh mesh = soup_mesh(pts, faces);
   const PanelSchedule s = facet::panel_schedule(mesh);
-  for (const FlatPanel& p : s.panels) expect_faithful(mesh, p);
+  for (const FlatPanel& p : s.panels) facet::test::expect_faithful_panel(mesh, p);
   EXPECT_NEAR(s.panels[0].rect_width, 1, 1e-12);
   EXPECT_NEAR(s.panels[0].rect_height, 1, 1e-12);
   EXPECT_NEAR(s.panels[0].area, 1, 1e-12);
@@ -138,7 +105,7 @@ TEST(Panels, NonConvexPanelsAndValleyFolds) {
                                  {3, 0, 1}, {3, 1, 1}};
   const PolyMesh mesh = soup_mesh(pts, {{0, 1, 2, 3, 4, 5}, {1, 6, 7, 2}});
   const PanelSchedule s = facet::panel_schedule(mesh);
-  for (const FlatPanel& p : s.panels) expect_faithful(mesh, p);
+  for (const FlatPanel& p : s.panels) facet::test::expect_faithful_panel(mesh, p);
   const FlatPanel& l = s.panels[0];
   EXPECT_FALSE(l.convex);
   EXPECT_NEAR(l.area, 3, 1e-12);

@@ -1,0 +1,65 @@
+// Acceptance: panel schedules of real planar-panel designs. Every triangle-paneled architectural
+// design in ../shared/data/arch, and quad meshes planarized by `facet planarize`, laid flat by
+// `facet panels`; every panel checked against its 3D face (tests/support/panel_checks.h).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "facet/core/io.h"
+#include "facet/core/panels.h"
+#include "panel_checks.h"
+#include "test_support.h"
+
+namespace {
+
+void expect_schedule_faithful(const facet::PolyMesh& mesh, const std::string& name) {
+  SCOPED_TRACE(name);
+  const facet::PanelSchedule s = facet::panel_schedule(mesh);
+  ASSERT_EQ(s.panels.size(), mesh.n_faces());
+  double area = 0;
+  for (const auto& p : s.panels) {
+    facet::test::expect_faithful_panel(mesh, p);
+    area += p.area;
+  }
+  EXPECT_NEAR(s.total_area, area, 1e-9 * area);
+  EXPECT_LE(s.total_area, s.total_rect_area * (1 + 1e-12));
+  const facet::OutlineLayout l = facet::layout_outlines(s, 0.0);
+  EXPECT_GE(l.width * l.height, s.total_rect_area * (1 - 1e-12));
+}
+
+TEST(AcceptancePanels, EveryArchitecturalDesignIsLaidFlatFaithfully) {
+  const auto data = facet::test::data_dir();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent: no real meshes to check";
+  int meshes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(data / "arch")) {
+    const facet::PolyMesh mesh = facet::read_mesh(entry.path());
+    expect_schedule_faithful(mesh, entry.path().filename().string());
+    ++meshes;
+  }
+  EXPECT_GE(meshes, 10);
+}
+
+TEST(AcceptancePanels, PlanarizedQuadMeshesGiveCuttingFiles) {
+  const auto data = facet::test::data_dir();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent: no real meshes to check";
+  facet::test::TempDir dir;
+  for (const char* name : {"quads/fandisk_quads.off", "quads/dos_quad_dome.obj", "quads/rhinovault_0.ply"}) {
+    SCOPED_TRACE(name);
+    const auto planar = (dir / "planar.obj").string(), dxf = (dir / "cut.dxf").string(),
+               rep = (dir / "r.json").string();
+    auto r = facet::test::run_cli("panels '" + (data / name).string() + "' -q");
+    EXPECT_EQ(r.exit_code, 2) << "the input is not planar: " << r.output;
+    r = facet::test::run_cli("planarize '" + (data / name).string() + "' -o '" + planar + "' --ply none -q");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    r = facet::test::run_cli("panels '" + planar + "' --outlines '" + dxf + "' --report '" + rep + "' -q");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(rep);
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_LE(j["max_deviation_relative"].get<double>(), 1e-8);
+    EXPECT_TRUE(std::filesystem::exists(dxf));
+    expect_schedule_faithful(facet::read_mesh(planar), name);
+  }
+}
+
+}  // namespace
