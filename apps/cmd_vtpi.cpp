@@ -28,8 +28,10 @@ struct SolverCli {
   void add(CLI::App& sub) {
     sub.add_option("--solver", method,
                    "auto: Newton on the points-only form where it applies, Ipopt if it fails; "
-                   "newton: Newton only; ipopt: Ipopt on the full VTPI problem (the reference)")
-        ->capture_default_str()->check(CLI::IsMember({"auto", "newton", "ipopt"}));
+                   "newton: Newton only; sqp: SQP on the full problem with the condensed KKT solver "
+                   "(duals of triangle meshes), Ipopt if it fails or does not apply; "
+                   "ipopt: Ipopt on the full VTPI problem (the reference)")
+        ->capture_default_str()->check(CLI::IsMember({"auto", "newton", "sqp", "ipopt"}));
     sub.add_flag("--trace", trace, "Print the solver's iterations on stderr");
     sub.add_option("--tol", solver.tolerance, "Overall NLP tolerance (Ipopt's scaled tolerance; Newton: dual residual)")
         ->capture_default_str()->check(CLI::PositiveNumber);
@@ -52,6 +54,7 @@ struct SolverCli {
   }
   void finish() {
     solver.method = method == "newton" ? vtpi::SolverMethod::Newton
+                    : method == "sqp"   ? vtpi::SolverMethod::Sqp
                     : method == "ipopt" ? vtpi::SolverMethod::Ipopt
                                         : vtpi::SolverMethod::Auto;
     if (trace) solver.print_level = 5;
@@ -509,7 +512,7 @@ void register_dualize(CLI::App& app) {
                 "Skip counting self-intersecting face pairs");
   sub->add_option("--ply", c->ply, "Also write a PLY with per-face planarity");
   sub->add_flag("--binary", c->binary, "Binary PLY/STL output");
-  c->solver.method = "ipopt";  // dualize's default (see DualizeOptions::solver)
+  c->solver.method = "sqp";  // dualize's default (see DualizeOptions::solver)
   c->solver.add(*sub);
   cli::add_common_options(*sub, c->common);
   sub->callback([c] {

@@ -11,7 +11,9 @@
 //   pos+norm   w_pos 1, w_norm 0.1
 //   pos+fair   w_pos 1, w_norm 0.1, w_fair 0.1
 //
-//   facet_bench_vtpi_dualize [DATA] [--configs pos,norm,fair] [--solver auto|newton|ipopt]
+//   facet_bench_vtpi_dualize [DATA] [--configs pos,norm,fair] [--solver sqp,ipopt]
+//     --solver: one or more of sqp (dualize's default), ipopt, auto, newton; several run one
+//     after the other on each row, so their times are measured under the same load
 //   facet_bench_vtpi_dualize mesh FILE [--configs ...]
 //   facet_bench_vtpi_dualize scaling [--resolutions 3,4,6,8,10,13] [--configs ...]
 //     growth with size: the generated decocube at each resolution (968 to about 20k triangles)
@@ -38,7 +40,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-vtpi::SolverMethod g_method = vtpi::SolverMethod::Ipopt;
+std::vector<vtpi::SolverMethod> g_methods{vtpi::SolverMethod::Sqp};
 double g_time_limit = 0;
 
 double cpu_seconds() {
@@ -54,11 +56,11 @@ void header() {
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
 }
 
-void run(const std::string& name, const PolyMesh& mesh, const std::string& config) {
+void run_one(const std::string& name, const PolyMesh& mesh, const std::string& config, vtpi::SolverMethod method) {
   vtpi::DualizeOptions o;
   o.w_norm = config == "pos" ? 0.0 : 0.1;
   o.w_fair = config == "fair" ? 0.1 : 0.0;
-  o.solver.method = g_method;
+  o.solver.method = method;
   o.solver.time_limit = g_time_limit;
   const double cpu0 = cpu_seconds();
   Stopwatch clock;
@@ -70,6 +72,10 @@ void run(const std::string& name, const PolyMesh& mesh, const std::string& confi
               vtpi::worst_planarity(r.after), r.self_intersecting_pairs,
               r.success ? "ok" : r.status.c_str());
   std::fflush(stdout);
+}
+
+void run(const std::string& name, const PolyMesh& mesh, const std::string& config) {
+  for (const auto m : g_methods) run_one(name, mesh, config, m);
 }
 
 std::vector<std::string> split(const std::string& s) {
@@ -88,8 +94,14 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--resolutions") && i + 1 < argc) resolutions = split(argv[++i]);
     else if (!std::strcmp(argv[i], "--time-limit") && i + 1 < argc) g_time_limit = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--solver") && i + 1 < argc) {
-      const std::string m = argv[++i];
-      g_method = m == "newton" ? vtpi::SolverMethod::Newton : m == "auto" ? vtpi::SolverMethod::Auto : vtpi::SolverMethod::Ipopt;
+      g_methods.clear();
+      for (const auto& m : split(argv[++i])) {
+        if (m == "sqp") g_methods.push_back(vtpi::SolverMethod::Sqp);
+        else if (m == "ipopt") g_methods.push_back(vtpi::SolverMethod::Ipopt);
+        else if (m == "auto") g_methods.push_back(vtpi::SolverMethod::Auto);
+        else if (m == "newton") g_methods.push_back(vtpi::SolverMethod::Newton);
+        else return std::fprintf(stderr, "unknown solver '%s' (sqp, ipopt, auto, newton)\n", m.c_str()), 2;
+      }
     } else pos.push_back(argv[i]);
   }
   for (const auto& c : configs)

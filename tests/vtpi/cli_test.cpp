@@ -131,15 +131,20 @@ TEST(VtpiCli, SolverChoiceIsReported) {
     EXPECT_EQ(rep["options"]["solver"]["method"], method);
     EXPECT_LT(facet::vtpi::worst_planarity(facet::planarity(facet::read_mesh(dir / (method + ".obj")))), 1e-9);
   }
-  // dualize stays on Ipopt unless asked.
+  // dualize runs the condensed SQP unless asked for Ipopt.
   ASSERT_EQ(run_cli("generate icosphere -q -o " + q(dir / "s.obj")).exit_code, 0);
-  auto d = run_cli("dualize " + q(dir / "s.obj") + " -o " + q(dir / "d.obj") + " -q --report " + q(dir / "d.json"));
+  auto d = run_cli("dualize " + q(dir / "s.obj") + " -o " + q(dir / "d0.obj") + " -q --report " + q(dir / "d0.json"));
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_EQ(read_json(dir / "d0.json")["solver"]["method"], "sqp");
+  EXPECT_EQ(read_json(dir / "d0.json")["options"]["solver"]["method"], "sqp");
+  d = run_cli("dualize " + q(dir / "s.obj") + " -o " + q(dir / "d.obj") + " -q --solver ipopt --report " +
+              q(dir / "d.json"));
   ASSERT_EQ(d.exit_code, 0) << d.output;
   EXPECT_EQ(read_json(dir / "d.json")["solver"]["method"], "ipopt");
   // Its MUMPS defaults are reported, and --ipopt overrides them.
   EXPECT_EQ(read_json(dir / "d.json")["solver"]["ipopt_options"]["mumps_pivot_order"], "0");
   d = run_cli("dualize " + q(dir / "s.obj") + " -o " + q(dir / "d2.obj") +
-              " -q --ipopt mumps_pivot_order=5 --report " + q(dir / "d2.json"));
+              " -q --solver ipopt --ipopt mumps_pivot_order=5 --report " + q(dir / "d2.json"));
   ASSERT_EQ(d.exit_code, 0) << d.output;
   const auto d2 = read_json(dir / "d2.json");
   EXPECT_EQ(d2["solver"]["ipopt_options"]["mumps_pivot_order"], "5");

@@ -145,3 +145,60 @@ TEST(VtpiDualize, SelfIntersectionsOfNonConvexFacesAreExact) {
   const PolyMesh bowtie = soup_mesh({{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2, 3}});
   EXPECT_EQ(vtpi::count_self_intersections(bowtie).non_simple_faces, 1);
 }
+
+// The SQP with the condensed KKT solver (dualize's default since session 8) against the same
+// SQP with MUMPS on the whole KKT matrix: the eliminations (per-point groups, then the planes'
+// tangent Cholesky) must give the same steps, so the same iterates up to rounding; and against
+// Ipopt, an independent solver, on a problem with one clear minimum.
+TEST(VtpiDualize, CondensedKktGivesTheStepsOfTheWholeKkt) {
+  // Well-conditioned problems (on the torus's hyperbolic ring, rounding differences already
+  // change the path after about 50 iterations, as they do for Ipopt).
+  for (const PolyMesh& mesh : {generate::icosphere(2), generate::hemisphere(4), generate::double_torus(2)}) {
+    vtpi::DualizeOptions o;
+    o.count_self_intersections = false;
+    o.retry_fairing = o.retry_normals = 0;
+    o.solver.method = vtpi::SolverMethod::Sqp;
+    const auto condensed = vtpi::dualize(mesh, o, Progress::none());
+    o.solver.condense_kkt = false;
+    const auto whole = vtpi::dualize(mesh, o, Progress::none());
+    ASSERT_TRUE(condensed.success) << condensed.status;
+    ASSERT_TRUE(whole.success) << whole.status;
+    EXPECT_EQ(condensed.solve.method, "sqp");
+    EXPECT_EQ(whole.solve.method, "sqp");
+    EXPECT_EQ(condensed.iterations, whole.iterations);
+    EXPECT_NEAR(condensed.solve.objective, whole.solve.objective, 1e-9 * std::max(1.0, whole.solve.objective));
+    double dx = 0;
+    for (auto v : condensed.mesh.vertices())
+      dx = std::max(dx, (to_eigen(condensed.mesh.point(v)) - to_eigen(whole.mesh.point(v))).norm());
+    EXPECT_LT(dx, 1e-7) << mesh.n_faces() << " faces";
+    expect_planar_dual(mesh, condensed, "condensed SQP");
+  }
+  // Ipopt, an independent solver, finds the same minimum on the icosphere.
+  const PolyMesh ico = generate::icosphere(2);
+  vtpi::DualizeOptions o;
+  o.count_self_intersections = false;
+  const auto sqp = vtpi::dualize(ico, o, Progress::none());
+  o.solver.method = vtpi::SolverMethod::Ipopt;
+  const auto ipopt = vtpi::dualize(ico, o, Progress::none());
+  ASSERT_TRUE(sqp.success && ipopt.success);
+  EXPECT_EQ(sqp.solve.method, "sqp");
+  EXPECT_EQ(ipopt.solve.method, "ipopt");
+  EXPECT_NEAR(sqp.solve.objective, ipopt.solve.objective, 1e-8);
+}
+
+TEST(VtpiDualize, SqpHandsOverToIpoptWithoutThePerPointStructure) {
+  // E_fair couples neighbouring points: no per-point groups, so Ipopt solves it, and says why.
+  const PolyMesh ico = generate::icosphere(2);
+  vtpi::DualizeOptions o;
+  o.count_self_intersections = false;
+  o.w_fair = 0.1;
+  const auto r = vtpi::dualize(ico, o, Progress::none());
+  expect_planar_dual(ico, r, "icosphere with E_fair");
+  EXPECT_EQ(r.solve.method, "ipopt");
+  EXPECT_NE(r.solve.method_note.find("no per-point structure"), std::string::npos) << r.solve.method_note;
+  // With E_norm the structure is there (normal terms live on the planes).
+  o.w_fair = 0, o.w_norm = 0.1;
+  const auto n = vtpi::dualize(ico, o, Progress::none());
+  expect_planar_dual(ico, n, "icosphere with E_norm");
+  EXPECT_EQ(n.solve.method, "sqp");
+}

@@ -8,6 +8,9 @@
 #include <sstream>
 
 #include <dmumps_c.h>
+#include <Eigen/SparseCholesky>
+#include <cstdlib>
+#include <map>
 
 #include "facet/core/errors.h"
 #include "facet/core/report.h"
@@ -109,6 +112,13 @@ constexpr int kRegularizedRetries = 4;
 /// Iteration cap of the Newton attempt in SolverMethod::Auto before Ipopt takes over.
 constexpr int kAutoNewtonIterations = 500;
 
+/// Ipopt's acceptable-level termination defaults.
+constexpr double kAcceptableTol = 1e-6;
+constexpr int kAcceptableIterations = 15;
+
+/// Feasibility restorations (after a failed line search) before the SQP gives up.
+constexpr int kRestorations = 5;
+
 /// Smaller steps in s tried before the homotopy hands over to the plain SQP.
 constexpr int kHomotopyRetries = 12;
 
@@ -159,7 +169,8 @@ class MumpsLdlt {
       dmumps_c(&id_);
     }
   }
-  void analyze(const SpMat& lower) {
+  /// amd: AMD ordering and no scaling (ICNTL(7) = 0, ICNTL(8) = 0), cheaper on small systems.
+  void analyze(const SpMat& lower, bool amd = false) {
     id_ = DMUMPS_STRUC_C{};
     id_.job = -1, id_.par = 1, id_.sym = 2, id_.comm_fortran = -987654;
     dmumps_c(&id_);
@@ -167,6 +178,7 @@ class MumpsLdlt {
     id_.icntl[0] = -1, id_.icntl[1] = -1, id_.icntl[2] = -1, id_.icntl[3] = 0;
     id_.icntl[13] = 100;  // ICNTL(14): workspace margin (%)
     id_.cntl[0] = 1e-2;   // CNTL(1): threshold pivoting (MUMPS default for symmetric indefinite)
+    if (amd) id_.icntl[6] = 0, id_.icntl[7] = 0;
     n_ = lower.rows();
     irn_.clear(), jcn_.clear();
     for (int c = 0; c < lower.outerSize(); ++c)
@@ -211,6 +223,458 @@ class MumpsLdlt {
   int n_ = 0;
   std::vector<MUMPS_INT> irn_, jcn_;
   std::vector<double> values_;
+};
+
+/// The global system left by CondensedLdlt on plane unknowns (n_i, h_i) and unit-normal rows
+/// (ours): [A, B^T; B, 0] with one row b_i^T dn_i = r_i per plane. With dn_i = T_i t_i +
+/// b_i r_i / |b_i|^2 (T_i an orthonormal basis of b_i's complement) the rows are met exactly and
+/// P^T A P over (t_i, h_i), 3 unknowns per plane, is positive definite exactly when the system
+/// has the inertia of a minimizer (the null-space theorem), so one sparse Cholesky factorizes it
+/// and tests the inertia. The rows' own regularization (-delta_c on their diagonal) is ignored:
+/// unit-normal rows never degenerate.
+class TangentCholesky {
+ public:
+  struct Plane {
+    int n[3] = {-1, -1, -1}, h = -1, row = -1;  ///< indices in the global system
+  };
+  /// S: lower triangle of the global system. Returns false if its pattern is not the one above.
+  bool analyze(const SpMat& S, const std::vector<Plane>& planes) {
+    const int ng = S.rows();
+    planes_ = planes;
+    role_.assign(ng, {-1, -1});
+    for (int p = 0; p < static_cast<int>(planes.size()); ++p) {
+      for (int k = 0; k < 3; ++k) {
+        if (planes[p].n[k] < 0 || role_[planes[p].n[k]].first >= 0) return false;
+        role_[planes[p].n[k]] = {p, k};
+      }
+      if (planes[p].h >= 0) {
+        if (role_[planes[p].h].first >= 0) return false;
+        role_[planes[p].h] = {p, 3};
+      }
+      if (planes[p].row < 0 || role_[planes[p].row].first >= 0) return false;
+      role_[planes[p].row] = {p, 4};
+    }
+    for (const auto& r : role_)
+      if (r.first < 0) return false;
+    // Plane-pair blocks (p >= q) from the pattern.
+    std::map<std::pair<int, int>, int> block_of;
+    entries_.clear();
+    for (int c = 0; c < S.outerSize(); ++c)
+      for (int k = S.outerIndexPtr()[c]; k < S.outerIndexPtr()[c + 1]; ++k) {
+        const int r = S.innerIndexPtr()[k];
+        auto [pr, ar] = role_[r];
+        auto [pc, ac] = role_[c];
+        if (ar == 4 || ac == 4) {  // a unit-normal row: only its own normal, or its diagonal
+          if (r == c) continue;
+          const int prow = ar == 4 ? pr : pc, pvar = ar == 4 ? pc : pr, avar = ar == 4 ? ac : ar;
+          if (prow != pvar || avar > 2) return false;
+          bentries_.push_back({k, prow, avar});
+          continue;
+        }
+        if (pr < pc) std::swap(pr, pc), std::swap(ar, ac);
+        auto it = block_of.emplace(std::make_pair(pr, pc), static_cast<int>(block_of.size())).first;
+        entries_.push_back({k, it->second, ar, ac});
+      }
+    blocks_.assign(block_of.size(), Block{});
+    for (const auto& [pq, b] : block_of) blocks_[b].p = pq.first, blocks_[b].q = pq.second;
+    // Reduced pattern: 3 x 3 per block (p >= q); lower triangle.
+    const int np = static_cast<int>(planes.size());
+    std::vector<Eigen::Triplet<double>> t;
+    for (const Block& b : blocks_)
+      for (int a = 0; a < 3; ++a)
+        for (int c = 0; c < 3; ++c) {
+          const int r = 3 * b.p + a, col = 3 * b.q + c;
+          if (r >= col) t.emplace_back(r, col, 0.0);
+        }
+    for (int k = 0; k < 3 * np; ++k) t.emplace_back(k, k, 0.0);
+    R_.resize(3 * np, 3 * np);
+    R_.setFromTriplets(t.begin(), t.end());
+    R_.makeCompressed();
+    auto slot = [&](int r, int c) {
+      const int* begin = R_.innerIndexPtr() + R_.outerIndexPtr()[c];
+      const int* end = R_.innerIndexPtr() + R_.outerIndexPtr()[c + 1];
+      return static_cast<int>(std::lower_bound(begin, end, r) - R_.innerIndexPtr());
+    };
+    for (Block& b : blocks_)
+      for (int a = 0; a < 3; ++a)
+        for (int c = 0; c < 3; ++c) {
+          const int r = 3 * b.p + a, col = 3 * b.q + c;
+          b.slot[a][c] = r >= col ? slot(r, col) : -1;
+        }
+    llt_.analyzePattern(R_);
+    ng_ = ng;
+    return true;
+  }
+
+  /// Returns whether P^T A P is positive definite (then the inertia is that of a minimizer).
+  bool factorize(const double* S) {
+    for (Block& b : blocks_) b.A.setZero();
+    for (const auto& e : entries_) {
+      Block& b = blocks_[e.block];
+      b.A(e.a, e.c) += S[e.slot];
+      if (b.p == b.q && e.a != e.c) b.A(e.c, e.a) += S[e.slot];
+    }
+    const int np = static_cast<int>(planes_.size());
+    bvec_.assign(np, Eigen::Vector3d::Zero());
+    for (const auto& e : bentries_) bvec_[e.plane][e.comp] += S[e.slot];
+    P_.resize(np);
+    for (int p = 0; p < np; ++p) {
+      const double len = bvec_[p].norm();
+      if (!(len > 0)) return false;
+      const Eigen::Vector3d u = bvec_[p] / len;
+      const Eigen::Vector3d t1 = u.unitOrthogonal(), t2 = u.cross(t1);
+      P_[p].setZero();
+      P_[p].block<3, 1>(0, 0) = t1, P_[p].block<3, 1>(0, 1) = t2;
+      P_[p](3, 2) = planes_[p].h >= 0 ? 1.0 : 0.0;
+    }
+    double* R = R_.valuePtr();
+    std::fill(R, R + R_.nonZeros(), 0.0);
+    for (Block& b : blocks_) {
+      const Eigen::Matrix3d red = P_[b.p].transpose() * b.A * P_[b.q];
+      for (int a = 0; a < 3; ++a)
+        for (int c = 0; c < 3; ++c)
+          if (b.slot[a][c] >= 0) R[b.slot[a][c]] += red(a, c);
+    }
+    // Planes without an offset: a unit diagonal for their unused third unknown.
+    for (int p = 0; p < np; ++p)
+      if (planes_[p].h < 0) R[diag_slot(3 * p + 2)] = 1.0;
+    llt_.factorize(R_);
+    return llt_.info() == Eigen::Success;
+  }
+
+  Eigen::VectorXd solve(const Eigen::VectorXd& rg) const {
+    const int np = static_cast<int>(planes_.size());
+    // y0: the normal components that meet the rows; then the projected right-hand side.
+    std::vector<Eigen::Vector4d> y0(np, Eigen::Vector4d::Zero()), ry(np, Eigen::Vector4d::Zero());
+    for (int p = 0; p < np; ++p) {
+      const Plane& pl = planes_[p];
+      y0[p].head<3>() = bvec_[p] * (rg[pl.row] / bvec_[p].squaredNorm());
+      for (int k = 0; k < 3; ++k) ry[p][k] = rg[pl.n[k]];
+      if (pl.h >= 0) ry[p][3] = rg[pl.h];
+    }
+    auto times_A = [&](const std::vector<Eigen::Vector4d>& y) {
+      std::vector<Eigen::Vector4d> out(np, Eigen::Vector4d::Zero());
+      for (const Block& b : blocks_) {
+        out[b.p] += b.A * y[b.q];
+        if (b.p != b.q) out[b.q] += b.A.transpose() * y[b.p];
+      }
+      return out;
+    };
+    const std::vector<Eigen::Vector4d> Ay0 = times_A(y0);
+    Eigen::VectorXd rw(3 * np);
+    for (int p = 0; p < np; ++p) rw.segment<3>(3 * p) = P_[p].transpose() * (ry[p] - Ay0[p]);
+    const Eigen::VectorXd w = llt_.solve(rw);
+    std::vector<Eigen::Vector4d> y(np);
+    for (int p = 0; p < np; ++p) y[p] = P_[p] * w.segment<3>(3 * p) + y0[p];
+    const std::vector<Eigen::Vector4d> Ay = times_A(y);
+    Eigen::VectorXd out(ng_);
+    for (int p = 0; p < np; ++p) {
+      const Plane& pl = planes_[p];
+      for (int k = 0; k < 3; ++k) out[pl.n[k]] = y[p][k];
+      if (pl.h >= 0) out[pl.h] = y[p][3];
+      // The row's multiplier from the normal rows: A_n y + b mu = r_n.
+      out[pl.row] = bvec_[p].dot(ry[p].head<3>() - Ay[p].head<3>()) / bvec_[p].squaredNorm();
+    }
+    return out;
+  }
+
+ private:
+  struct Block {
+    int p = 0, q = 0;
+    Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+    int slot[3][3];
+  };
+  struct Entry {
+    int slot, block, a, c;
+  };
+  struct BEntry {
+    int slot, plane, comp;
+  };
+  int diag_slot(int k) const {
+    const int* begin = R_.innerIndexPtr() + R_.outerIndexPtr()[k];
+    const int* end = R_.innerIndexPtr() + R_.outerIndexPtr()[k + 1];
+    return static_cast<int>(std::lower_bound(begin, end, k) - R_.innerIndexPtr());
+  }
+  std::vector<Plane> planes_;
+  std::vector<std::pair<int, int>> role_;  ///< per global index: (plane, 0-2 normal, 3 offset, 4 row)
+  std::vector<Entry> entries_;
+  std::vector<BEntry> bentries_;
+  std::vector<Block> blocks_;
+  std::vector<Eigen::Vector3d> bvec_;
+  std::vector<Eigen::Matrix<double, 4, 3>> P_;
+  SpMat R_;
+  Eigen::SimplicialLLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> llt_;
+  int ng_ = 0;
+};
+
+/// Static condensation of the KKT matrix (ours): where the unknowns fall into small groups that
+/// do not couple with each other, each made of primal variables with a diagonal Hessian block
+/// and constraint rows that touch only those primal variables among the grouped ones (duals of
+/// triangle meshes under E_pos: per point its 3 coordinates and its intersection rows), every
+/// group is eliminated exactly (its Schur complement onto the remaining "global" unknowns: the
+/// planes and the C_norm rows), and MUMPS factorizes only the global system. For the DECOCUBE's
+/// dual that is 2300 instead of 8108 unknowns. Inertia: a group with D > 0 and
+/// G = N D^-1 N^T - E positive definite (E: the rows' diagonal, -delta_c) has exactly one
+/// negative pivot per row, so the KKT matrix's negative pivots are the groups' rows plus the
+/// global system's (Haynsworth).
+class CondensedLdlt {
+  // Small dense blocks without heap allocations: at most 3 primal unknowns + 9 rows per group,
+  // at most 16 global unknowns coupled to it.
+  using LMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16>;
+  using LVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 16, 1>;
+
+ public:
+  /// group_of: per KKT index (free variables, then rows), its group or -1 (global). Returns
+  /// false (and leaves the object unusable) if the grouping does not have the structure above.
+  /// planes: optional plane structure of the global unknowns (KKT indices), see TangentCholesky.
+  bool analyze(const SpMat& K, int n, const std::vector<int>& group_of,
+               std::vector<TangentCholesky::Plane> planes = {}) {
+    n_ = n;
+    const int N = K.rows();
+    int groups = 0;
+    for (int g : group_of) groups = std::max(groups, g + 1);
+    groups_.assign(groups, Group{});
+    global_.assign(N, -1);
+    int ng = 0;
+    for (int k = 0; k < N; ++k) {
+      if (group_of[k] < 0) global_[k] = ng++;
+      else (k < n ? groups_[group_of[k]].x : groups_[group_of[k]].r).push_back(k);
+    }
+    for (const Group& g : groups_)
+      if (g.x.empty() || g.x.size() > 3 || g.r.size() > 9 || g.x.size() + g.r.size() > 12) return false;
+    local_.assign(N, -1);
+    for (const Group& g : groups_) {
+      for (std::size_t a = 0; a < g.x.size(); ++a) local_[g.x[a]] = static_cast<int>(a);
+      for (std::size_t a = 0; a < g.r.size(); ++a) local_[g.r[a]] = static_cast<int>(g.x.size() + a);
+    }
+    // Classify every lower-triangle entry.
+    std::vector<std::pair<int, int>> gpairs;  // global pattern (row >= col, global numbering)
+    std::vector<std::array<int, 3>> kgg;       // (row, col, K slot) of global-global entries
+    for (int c = 0; c < K.outerSize(); ++c)
+      for (int s = K.outerIndexPtr()[c]; s < K.outerIndexPtr()[c + 1]; ++s) {
+        const int r = K.innerIndexPtr()[s];
+        const int gr = group_of[r], gc = group_of[c];
+        if (gr < 0 && gc < 0) {
+          kgg.push_back({global_[r], global_[c], s});
+        } else if (gr >= 0 && gc >= 0) {
+          if (gr != gc) return false;  // two groups coupled
+          Group& g = groups_[gr];
+          const bool rx = r < n, cx = c < n;
+          if (rx && cx) {
+            if (r != c) return false;  // the primal block must be diagonal
+            g.d_slot.push_back({local_[r], s});
+          } else if (!rx && !cx) {
+            if (r != c) return false;  // rows couple only through the primal variables
+            g.e_slot.push_back({local_[r] - static_cast<int>(g.x.size()), s});
+          } else {
+            const int row = rx ? c : r, col = rx ? r : c;  // constraint row, primal column
+            g.n_slot.push_back({local_[row] - static_cast<int>(g.x.size()), local_[col], s});
+          }
+        } else {  // local - global coupling: a column of C
+          const int loc = gr >= 0 ? r : c, glob = gr >= 0 ? c : r;
+          Group& g = groups_[std::max(gr, gc)];
+          auto it = std::find(g.y.begin(), g.y.end(), global_[glob]);
+          int yi = static_cast<int>(it - g.y.begin());
+          if (it == g.y.end()) g.y.push_back(global_[glob]);
+          g.c_slot.push_back({local_[loc], yi, s});
+        }
+      }
+    for (const Group& g : groups_) {
+      if (g.d_slot.size() != g.x.size()) return false;  // every primal diagonal present
+      if (g.y.size() > 16) return false;
+    }
+    // Global pattern: K's global block plus every group's Schur block.
+    for (const auto& e : kgg) gpairs.emplace_back(e[0], e[1]);
+    for (int k = 0; k < ng; ++k) gpairs.emplace_back(k, k);
+    for (const Group& g : groups_)
+      for (int a : g.y)
+        for (int b : g.y)
+          if (a >= b) gpairs.emplace_back(a, b);
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(gpairs.size());
+    for (const auto& [a, b] : gpairs) t.emplace_back(a, b, 0.0);
+    S_.resize(ng, ng);
+    S_.setFromTriplets(t.begin(), t.end());
+    S_.makeCompressed();
+    auto gslot = [&](int a, int b) {
+      if (a < b) std::swap(a, b);
+      const int* begin = S_.innerIndexPtr() + S_.outerIndexPtr()[b];
+      const int* end = S_.innerIndexPtr() + S_.outerIndexPtr()[b + 1];
+      return static_cast<int>(std::lower_bound(begin, end, a) - S_.innerIndexPtr());
+    };
+    kgg_.clear();
+    for (const auto& e : kgg) kgg_.push_back({e[2], gslot(e[0], e[1])});
+    for (Group& g : groups_) {
+      const int ny = static_cast<int>(g.y.size());
+      g.s_slot.assign(ny * ny, -1);
+      for (int a = 0; a < ny; ++a)
+        for (int b = 0; b < ny; ++b) g.s_slot[a * ny + b] = g.y[a] >= g.y[b] ? gslot(g.y[a], g.y[b]) : -1;
+    }
+    use_tangent_ = false;
+    if (!planes.empty()) {
+      for (auto& pl : planes) {
+        for (int& k : pl.n) k = k >= 0 ? global_[k] : -1;
+        pl.h = pl.h >= 0 ? global_[pl.h] : -1;
+        pl.row = pl.row >= 0 ? global_[pl.row] : -1;
+      }
+      use_tangent_ = tangent_.analyze(S_, planes);
+      global_rows_ = static_cast<int>(planes.size());
+    }
+    if (!use_tangent_) global_solver_.analyze(S_, true);
+    rows_in_groups_ = 0;
+    for (const Group& g : groups_) rows_in_groups_ += static_cast<int>(g.r.size());
+    return true;
+  }
+
+  bool factorize(const double* K) {
+    double* S = S_.valuePtr();
+    std::fill(S, S + S_.nonZeros(), 0.0);
+    for (const auto& [ks, ss] : kgg_) S[ss] += K[ks];
+    int wrong = 0, singular = 0;
+    const int ngroups = static_cast<int>(groups_.size());
+    // Groups in parallel (each writes only its own members), then the Schur blocks serially in
+    // group order, so the sums are the same for any thread count.
+#pragma omp parallel for schedule(static) reduction(+ : wrong, singular) if (ngroups > 2000)
+    for (int gi = 0; gi < ngroups; ++gi) {
+      Group& g = groups_[gi];
+      g.ok = false;
+      const int nx = static_cast<int>(g.x.size()), nr = static_cast<int>(g.r.size());
+      const int ny = static_cast<int>(g.y.size()), nl = nx + nr;
+      g.D.setZero(nx);
+      for (const auto& [a, s] : g.d_slot) g.D[a] = K[s];
+      if ((g.D.array() <= 0).any()) {
+        ++wrong;
+        continue;
+      }
+      g.N.setZero(nr, nx);
+      for (const auto& [r, c, s] : g.n_slot) g.N(r, c) += K[s];
+      g.Dinv = g.D.cwiseInverse();
+      LMat G = (g.N * g.Dinv.asDiagonal()).lazyProduct(g.N.transpose());
+      for (const auto& [r, s] : g.e_slot) G(r, r) -= K[s];
+      if (nr > 0) {
+        g.llt.compute(G);
+        if (g.llt.info() != Eigen::Success) {
+          ++singular;
+          continue;
+        }
+      }
+      g.C.setZero(nl, ny);
+      for (const auto& [l, yi, s] : g.c_slot) g.C(l, yi) += K[s];
+      g.schur.resize(ny, ny);
+      if (nx == 3 && nr == 3 && ny == 12) {
+        // The common case (an interior point of a triangle mesh's dual) in fixed sizes.
+        using M3 = Eigen::Matrix3d;
+        using M312 = Eigen::Matrix<double, 3, 12>;
+        const M3 N = g.N, Dinv = g.Dinv.asDiagonal();
+        const M312 Cx = g.C.topRows(3), Cr = g.C.bottomRows(3);
+        const M3 G3 = G;
+        const Eigen::LLT<M3> llt3(G3);
+        const M312 b = llt3.solve(N * Dinv * Cx - Cr);
+        const M312 a = Dinv * (Cx - N.transpose() * b);
+        g.schur = Cx.transpose() * a + Cr.transpose() * b;
+      } else {
+        g.schur = g.C.transpose().lazyProduct(apply_inverse(g, g.C));
+      }
+      g.ok = true;
+    }
+    wrong_inertia_ = wrong > 0;
+    singular_groups_ = singular;
+    if (!wrong_inertia_ && singular_groups_ == 0)
+      for (const Group& g : groups_) {
+        const int ny = static_cast<int>(g.y.size());
+        for (int a = 0; a < ny; ++a)
+          for (int b = 0; b < ny; ++b)
+            if (const int slot = g.s_slot[a * ny + b]; slot >= 0) S[slot] -= g.schur(a, b);
+      }
+    if (wrong_inertia_ || singular_groups_ > 0) return true;
+    if (use_tangent_) {
+      if (!tangent_.factorize(S)) wrong_inertia_ = true;
+      return true;
+    }
+    return global_solver_.factorize(S);
+  }
+  /// -1 when the inertia is known to be wrong (a group's primal diagonal not positive, or the
+  /// tangent system not positive definite).
+  int negative_pivots() const {
+    if (wrong_inertia_) return -1;
+    return rows_in_groups_ + (use_tangent_ ? global_rows_ : global_solver_.negative_pivots());
+  }
+  int null_pivots() const {
+    return singular_groups_ > 0 ? singular_groups_ : (use_tangent_ ? 0 : global_solver_.null_pivots());
+  }
+  bool tangent() const { return use_tangent_; }
+  int max_group_rows() const {
+    std::size_t k = 0;
+    for (const Group& g : groups_) k = std::max(k, g.r.size());
+    return static_cast<int>(k);
+  }
+
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) {
+    Eigen::VectorXd rg(S_.rows());
+    for (int k = 0; k < b.size(); ++k)
+      if (global_[k] >= 0) rg[global_[k]] = b[k];
+    std::vector<LMat> f(groups_.size());
+    for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
+      const Group& g = groups_[gi];
+      f[gi].resize(g.x.size() + g.r.size(), 1);
+      for (std::size_t a = 0; a < g.x.size(); ++a) f[gi](a, 0) = b[g.x[a]];
+      for (std::size_t a = 0; a < g.r.size(); ++a) f[gi](g.x.size() + a, 0) = b[g.r[a]];
+      const LMat z0 = apply_inverse(g, f[gi]);
+      const LMat cz = g.C.transpose() * z0;
+      for (std::size_t a = 0; a < g.y.size(); ++a) rg[g.y[a]] -= cz(a, 0);
+    }
+    const Eigen::VectorXd y = use_tangent_ ? tangent_.solve(rg) : global_solver_.solve(rg);
+    Eigen::VectorXd x(b.size());
+    for (int k = 0; k < b.size(); ++k)
+      if (global_[k] >= 0) x[k] = y[global_[k]];
+    for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
+      const Group& g = groups_[gi];
+      LMat yl(g.y.size(), 1);
+      for (std::size_t a = 0; a < g.y.size(); ++a) yl(a, 0) = y[g.y[a]];
+      const LMat z = apply_inverse(g, f[gi] - g.C * yl);
+      for (std::size_t a = 0; a < g.x.size(); ++a) x[g.x[a]] = z(a, 0);
+      for (std::size_t a = 0; a < g.r.size(); ++a) x[g.r[a]] = z(g.x.size() + a, 0);
+    }
+    return x;
+  }
+
+ private:
+  struct Group {
+    std::vector<int> x, r, y;                  ///< KKT indices (x, r), global indices (y)
+    std::vector<std::pair<int, int>> d_slot;   ///< (local primal, K slot) of the diagonal
+    std::vector<std::pair<int, int>> e_slot;   ///< (local row, K slot) of the rows' diagonal
+    std::vector<std::array<int, 3>> n_slot;    ///< (local row, local primal, K slot)
+    std::vector<std::array<int, 3>> c_slot;    ///< (local index, y position, K slot)
+    std::vector<int> s_slot;                   ///< global slot of Schur entry (a, b), -1 above
+    LVec D, Dinv;
+    LMat N, C, schur;
+    bool ok = false;
+    Eigen::LLT<LMat> llt;                      ///< of G = N D^-1 N^T - E
+  };
+  /// M^-1 F for M = [D, N^T; N, E]: b = G^-1 (N D^-1 f - g), a = D^-1 (f - N^T b).
+  static LMat apply_inverse(const Group& g, const LMat& F) {
+    const int nx = static_cast<int>(g.x.size()), nr = static_cast<int>(g.r.size());
+    LMat out(F.rows(), F.cols());
+    if (nr > 0) {
+      const LMat rhs = (g.N * g.Dinv.asDiagonal()).lazyProduct(F.topRows(nx)) - F.bottomRows(nr);
+      out.bottomRows(nr) = g.llt.solve(rhs);
+      out.topRows(nx) = g.Dinv.asDiagonal() * (F.topRows(nx) - g.N.transpose().lazyProduct(out.bottomRows(nr)));
+    } else {
+      out = g.Dinv.asDiagonal() * F;
+    }
+    return out;
+  }
+
+  int n_ = 0, rows_in_groups_ = 0, singular_groups_ = 0;
+  bool wrong_inertia_ = false;
+  std::vector<Group> groups_;
+  std::vector<int> global_, local_;
+  std::vector<std::pair<int, int>> kgg_;  ///< (K slot, S slot)
+  SpMat S_;
+  MumpsLdlt global_solver_;
+  TangentCholesky tangent_;
+  bool use_tangent_ = false;
+  int global_rows_ = 0;
 };
 
 struct Block {
@@ -386,7 +850,7 @@ class Sqp {
 SolveResult Sqp::run() {
   Stopwatch total;
   SolveResult res;
-  res.method = "newton";
+  res.method = o_.method == SolverMethod::Sqp ? "sqp" : "newton";
   res.variables = n_;
   res.constraints = m_;
   res.jacobian_nonzeros = static_cast<int>(jac_.size());
@@ -397,8 +861,74 @@ SolveResult Sqp::run() {
   std::vector<double> xfull = p_.start, trial_full = p_.start;
   Eigen::VectorXd x(n_), lambda = Eigen::VectorXd::Zero(m_), grad, g, g_trial, g0;
   for (int k = 0; k < n_; ++k) x[k] = p_.start[vars_[k]];
-  MumpsLdlt mumps;
-  mumps.analyze(kkt_.K);
+  // The KKT solver: static condensation where the grouping applies (see CondensedLdlt), else
+  // MUMPS on the whole matrix.
+  struct Solver {
+    MumpsLdlt full;
+    CondensedLdlt condensed;
+    bool use_condensed = false;
+    bool factorize(const double* K) { return use_condensed ? condensed.factorize(K) : full.factorize(K); }
+    int negative_pivots() const { return use_condensed ? condensed.negative_pivots() : full.negative_pivots(); }
+    int null_pivots() const { return use_condensed ? condensed.null_pivots() : full.null_pivots(); }
+    Eigen::VectorXd solve(const Eigen::VectorXd& b) { return use_condensed ? condensed.solve(b) : full.solve(b); }
+  } mumps;
+  {
+    std::vector<int> group_of(n_ + m_, -1);
+    // The structure is analyzed either way (the SQP path needs it); condense_kkt decides
+    // whether the condensation solves the KKT systems.
+    bool grouped = p_.layout.points > 0;
+    if (grouped) {
+      for (int k = 0; k < n_; ++k)
+        if (vars_[k] < 3 * p_.layout.points) group_of[k] = vars_[k] / 3;
+      std::vector<int> point_of_row(m_, -2);  // -2: no point yet, -1: several
+      for (const auto& e : jac_) {
+        const int f = free_[e.col];
+        if (f < 0 || group_of[f] < 0) continue;
+        int& pr = point_of_row[e.row];
+        pr = pr == -2 ? group_of[f] : (pr == group_of[f] ? pr : -1);
+      }
+      for (int r = 0; r < m_; ++r) group_of[n_ + r] = point_of_row[r] >= 0 ? point_of_row[r] : -1;
+      // The planes of the global system: free normal and offset variables, and the rows that
+      // touch exactly one plane's normal (C_norm).
+      const Layout& l = p_.layout;
+      std::vector<TangentCholesky::Plane> planes(l.planes);
+      for (int i = 0; i < l.planes; ++i) {
+        for (int k = 0; k < 3; ++k) planes[i].n[k] = free_[l.normal(i) + k];
+        planes[i].h = free_[l.offset(i)];
+      }
+      std::vector<int> plane_of_row(m_, -2);
+      for (const auto& e : jac_) {
+        const int v = e.col;
+        const int plane = v >= l.normal(0) && v < l.offset(0) ? (v - l.normal(0)) / 3 : -1;
+        int& pr = plane_of_row[e.row];
+        pr = (plane < 0 || (pr != -2 && pr != plane)) ? -1 : plane;
+      }
+      bool ok_planes = l.extra == 0;
+      for (int r = 0; r < m_ && ok_planes; ++r) {
+        if (group_of[n_ + r] >= 0) continue;
+        const int plane = plane_of_row[r];
+        if (plane < 0 || planes[plane].row >= 0) ok_planes = false;
+        else planes[plane].row = n_ + r;
+      }
+      if (!ok_planes) planes.clear();
+      grouped = mumps.condensed.analyze(kkt_.K, n_, group_of, planes);
+    }
+    mumps.use_condensed = grouped && o_.condense_kkt;
+    if (o_.method == SolverMethod::Sqp && !(grouped && mumps.condensed.max_group_rows() <= 3)) {
+      // The SQP path is meant for the structure the condensation serves; elsewhere Ipopt.
+      res.x = p_.start;
+      res.status = "sqp: the KKT system has no per-point structure (points on at most 3 planes, no point couplings)";
+      res.max_violation = p_.max_violation(res.x.data());
+      res.seconds_total = total.seconds();
+      return res;
+    }
+    if (!mumps.use_condensed) mumps.full.analyze(kkt_.K);
+    if (o_.print_level > 0)
+      std::fprintf(stderr, "newton: KKT solver %s\n",
+                   !mumps.use_condensed ? "MUMPS on the whole matrix"
+                   : mumps.condensed.tangent() ? "condensed (per-point groups), tangent Cholesky"
+                                               : "condensed (per-point groups), MUMPS");
+  }
   if (o_.print_level > 0)
     std::fprintf(stderr, "newton: KKT %d x %d, %ld nonzeros (lower triangle)\n", n_ + m_, n_ + m_,
                  static_cast<long>(kkt_.K.nonZeros()));
@@ -607,6 +1137,7 @@ SolveResult Sqp::run() {
   }
 
   std::vector<std::pair<double, double>> filter;  // (theta, E) pairs
+  int restorations = 0, acceptable_iterations = 0;
   double theta_max = -1, theta_min = 0;
   // Phase 2, SQP on the problem itself (s = 0). No projected Hessians here: with them the
   // iteration can converge to a saddle point (measured on a twisted 8 x 8 grid).
@@ -627,6 +1158,17 @@ SolveResult Sqp::run() {
       converged = true;
       status = "solved";
       break;
+    }
+    // Ipopt's acceptable level (its defaults acceptable_tol 1e-6, acceptable_iter 15), with the
+    // full feasibility still required: where the dual residual stalls at a degenerate minimum.
+    if (primal_inf <= o_.constraint_tolerance && dual_inf <= kAcceptableTol * std::max(1.0, lambda_max)) {
+      if (++acceptable_iterations >= kAcceptableIterations) {
+        converged = true;
+        status = "solved to acceptable level";
+        break;
+      }
+    } else {
+      acceptable_iterations = 0;
     }
     if (iterations >= o_.max_iterations) break;
     if (o_.time_limit > 0 && total.seconds() > o_.time_limit) {
@@ -716,6 +1258,41 @@ SolveResult Sqp::run() {
       }
     }
     if (accepted && !f_type) filter.push_back({(1 - 1e-5) * g1, E - 1e-8 * g1});
+    if (!accepted && restorations < kRestorations && m_ > 0) {
+      // Feasibility restoration (ours, much simpler than Ipopt's): Gauss-Newton projection onto
+      // g = 0, d = -J^T (J J^T)^-1 g through [I, J^T; J, -dc I], until the violation has fallen
+      // 100-fold (or below the tolerance); then the filter and the regularization start afresh.
+      ++restorations;
+      const double target = std::max(o_.constraint_tolerance, 1e-2 * primal_inf);
+      bool restored = false;
+      for (int k = 0; k < 30; ++k) {
+        jacobian(xfull);
+        std::fill(base.begin(), base.end(), 0.0);
+        for (std::size_t q = 0; q < jac_slot_.size(); ++q)
+          if (jac_slot_[q] >= 0) base[jac_slot_[q]] += jac_values_[q];
+        Eigen::VectorXd d, y;
+        const double dc_keep = delta_c;
+        if (delta_c == 0) delta_c = 1e-10;
+        const bool ok = factorize(1.0) >= 0 && kkt_solve(Eigen::VectorXd::Zero(n_), -g, d, y);
+        delta_c = dc_keep;
+        if (!ok) break;
+        x += d;
+        set_point(xfull, x);
+        constraints(xfull, g);
+        ++iterations;
+        E = energy(xfull);
+        trace("restore", E, g.lpNorm<Eigen::Infinity>(), 0, 1.0, 1, false);
+        if (g.lpNorm<Eigen::Infinity>() <= target) {
+          restored = true;
+          break;
+        }
+      }
+      if (restored) {
+        filter.clear();
+        mu_lm = 0, delta_last = 0, theta_max = -1;
+        continue;
+      }
+    }
     if (!accepted) {
       status = "line search failed";
       break;
@@ -755,6 +1332,28 @@ SolveResult solve_newton(const Problem& problem, const SolverOptions& options, P
 
 SolveResult solve(const Problem& problem, const SolverOptions& options, Progress& progress) {
   if (options.method == SolverMethod::Ipopt) return solve_ipopt(problem, options, progress);
+  if (options.method == SolverMethod::Sqp) {
+    // Capped like auto's Newton attempt, so that a wandering SQP leaves time for Ipopt.
+    SolverOptions capped = options;
+    capped.max_iterations = std::min(options.max_iterations, kAutoNewtonIterations);
+    SolveResult sqp = solve_newton(problem, capped, progress);
+    const bool out_of_time = options.time_limit > 0 && sqp.seconds_total >= options.time_limit;
+    if (sqp.success || out_of_time) return sqp;
+    // Ipopt from the start: the SQP's last iterate is where it got stuck.
+    const std::string why = sqp.iterations > 0 ? "SQP stopped: " + sqp.status + " after " +
+                                                     std::to_string(sqp.iterations) + " iterations"
+                                               : sqp.status;
+    progress("optimize", -1, "Ipopt (" + why + ")");
+    SolverOptions rest = options;
+    if (options.time_limit > 0) rest.time_limit = options.time_limit - sqp.seconds_total;
+    SolveResult r = solve_ipopt(problem, rest, progress);
+    r.method_note = why;
+    r.newton_iterations = sqp.iterations;
+    r.seconds_total += sqp.seconds_total;
+    r.seconds_function += sqp.seconds_function;
+    r.seconds_optimizer += sqp.seconds_optimizer;
+    return r;
+  }
   std::string why;
   const auto reduced = eliminate_planes(problem, why);
   SolveResult newton;

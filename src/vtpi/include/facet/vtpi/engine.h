@@ -99,6 +99,11 @@ struct Problem {
 enum class SolverMethod {
   Auto,    ///< Newton on the points-only form where it applies, Ipopt otherwise or if it fails
   Newton,  ///< Newton on the points-only form only (fails where it does not apply)
+  /// This module's SQP on the full problem with the condensed KKT solver (facet/vtpi/newton.h)
+  /// where the problem has its structure (every point on at most 3 planes, point terms without
+  /// couplings between points: duals of triangle meshes under E_pos, E_norm, E_off, E_smo);
+  /// Ipopt where it has not, or if the SQP fails.
+  Sqp,
   Ipopt,   ///< Ipopt on the full problem: the reference path
 };
 
@@ -117,6 +122,10 @@ struct SolverOptions {
   std::string mu_strategy = "adaptive";
   /// Ipopt's print level (0: silent).
   int print_level = 0;
+  /// Newton/SQP: eliminate per-point groups from the KKT matrix before factorizing it
+  /// (CondensedLdlt in newton.cpp) where the structure allows; false: MUMPS on the whole KKT
+  /// matrix (the same steps up to rounding, slower; for comparisons and tests).
+  bool condense_kkt = true;
   /// Drop the constraints' curvature from the Lagrangian Hessian (a Gauss-Newton-like SQP
   /// step: slower locally, but no inertia corrections far from the solution). Used for a first
   /// phase by the applications; the reference path keeps it false.
