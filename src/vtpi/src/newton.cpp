@@ -1,16 +1,15 @@
 #include "facet/vtpi/newton.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <sstream>
 
 #include <dmumps_c.h>
-#include <Eigen/SparseCholesky>
-#include <cstdlib>
-#include <map>
 
 #include "facet/core/errors.h"
 #include "facet/core/report.h"
@@ -258,7 +257,7 @@ class TangentCholesky {
       if (r.first < 0) return false;
     // Plane-pair blocks (p >= q) from the pattern.
     std::map<std::pair<int, int>, int> block_of;
-    entries_.clear();
+    entries_.clear(), bentries_.clear();
     for (int c = 0; c < S.outerSize(); ++c)
       for (int k = S.outerIndexPtr()[c]; k < S.outerIndexPtr()[c + 1]; ++k) {
         const int r = S.innerIndexPtr()[k];
@@ -871,7 +870,7 @@ SolveResult Sqp::run() {
     int negative_pivots() const { return use_condensed ? condensed.negative_pivots() : full.negative_pivots(); }
     int null_pivots() const { return use_condensed ? condensed.null_pivots() : full.null_pivots(); }
     Eigen::VectorXd solve(const Eigen::VectorXd& b) { return use_condensed ? condensed.solve(b) : full.solve(b); }
-  } mumps;
+  } kkt_solver;
   {
     std::vector<int> group_of(n_ + m_, -1);
     // The structure is analyzed either way (the SQP path needs it); condense_kkt decides
@@ -911,10 +910,10 @@ SolveResult Sqp::run() {
         else planes[plane].row = n_ + r;
       }
       if (!ok_planes) planes.clear();
-      grouped = mumps.condensed.analyze(kkt_.K, n_, group_of, planes);
+      grouped = kkt_solver.condensed.analyze(kkt_.K, n_, group_of, planes);
     }
-    mumps.use_condensed = grouped && o_.condense_kkt;
-    if (o_.method == SolverMethod::Sqp && !(grouped && mumps.condensed.max_group_rows() <= 3)) {
+    kkt_solver.use_condensed = grouped && o_.condense_kkt;
+    if (o_.method == SolverMethod::Sqp && !(grouped && kkt_solver.condensed.max_group_rows() <= 3)) {
       // The SQP path is meant for the structure the condensation serves; elsewhere Ipopt.
       res.x = p_.start;
       res.status = "sqp: the KKT system has no per-point structure (points on at most 3 planes, no point couplings)";
@@ -922,11 +921,11 @@ SolveResult Sqp::run() {
       res.seconds_total = total.seconds();
       return res;
     }
-    if (!mumps.use_condensed) mumps.full.analyze(kkt_.K);
+    if (!kkt_solver.use_condensed) kkt_solver.full.analyze(kkt_.K);
     if (o_.print_level > 0)
       std::fprintf(stderr, "newton: KKT solver %s\n",
-                   !mumps.use_condensed ? "MUMPS on the whole matrix"
-                   : mumps.condensed.tangent() ? "condensed (per-point groups), tangent Cholesky"
+                   !kkt_solver.use_condensed ? "MUMPS on the whole matrix"
+                   : kkt_solver.condensed.tangent() ? "condensed (per-point groups), tangent Cholesky"
                                                : "condensed (per-point groups), MUMPS");
   }
   if (o_.print_level > 0)
@@ -1002,14 +1001,14 @@ SolveResult Sqp::run() {
     std::copy(base.begin(), base.end(), K);
     for (int k = 0; k < n_; ++k) K[kkt_.diag[k]] += dw;
     for (int r = 0; r < m_; ++r) K[kkt_.diag[n_ + r]] -= delta_c;
-    const bool ok = mumps.factorize(K);
+    const bool ok = kkt_solver.factorize(K);
     ++factorizations;
     t_factor += fw.seconds();
     if (o_.print_level > 5)
       std::fprintf(stderr, "  factorize dw %.2e dc %.1e: ok %d, negative pivots %d (want %d), null %d\n", dw, delta_c, ok,
-                   mumps.negative_pivots(), m_, mumps.null_pivots());
-    if (!ok || mumps.null_pivots() > 0) return -1;
-    return mumps.negative_pivots() == m_ ? 1 : 0;
+                   kkt_solver.negative_pivots(), m_, kkt_solver.null_pivots());
+    if (!ok || kkt_solver.null_pivots() > 0) return -1;
+    return kkt_solver.negative_pivots() == m_ ? 1 : 0;
   };
   // Inertia correction (Ipopt's rule, Wachter & Biegler 2006 Alg. IC): the smallest dw >= floor
   // in {floor, delta_last / 3, x8, ...} giving the inertia of a local minimizer; dc > 0 only if
@@ -1059,7 +1058,7 @@ SolveResult Sqp::run() {
     Eigen::VectorXd rhs(n_ + m_);
     for (int k = 0; k < n_; ++k) rhs[k] = rx[k];
     for (int r = 0; r < m_; ++r) rhs[n_ + r] = rc[r];
-    const Eigen::VectorXd sol = mumps.solve(rhs);
+    const Eigen::VectorXd sol = kkt_solver.solve(rhs);
     dx.resize(n_), y.resize(m_);
     for (int k = 0; k < n_; ++k) dx[k] = sol[k];
     for (int r = 0; r < m_; ++r) y[r] = sol[n_ + r];

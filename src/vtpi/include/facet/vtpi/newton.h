@@ -14,9 +14,14 @@
 // simplified Newton correction), then line-search SQP on an l1 merit function with a
 // second-order correction and Levenberg-Marquardt-like retries. Where the exact Hessian lacks
 // the inertia of a minimizer, each constraint row's curvature is projected onto the PSD cone;
-// if that is not enough, Ipopt's inertia correction (Wachter & Biegler 2006, Sec. 3.1). The
-// KKT system is factorized by MUMPS (symmetric indefinite, threshold pivoting, the inertia
-// from the count of negative pivots), the same library Ipopt uses.
+// if that is not enough, Ipopt's inertia correction (Wachter & Biegler 2006, Sec. 3.1); where
+// the filter line search fails, a Gauss-Newton feasibility restoration. The KKT system is
+// factorized by MUMPS (symmetric indefinite, threshold pivoting, the inertia from the count of
+// negative pivots), the same library Ipopt uses, or, where the problem has per-point structure
+// (every point's Hessian block diagonal, its at most 3 intersection rows touching no other
+// point: duals of triangle meshes under E_pos), condensed: each point eliminated exactly, then
+// the planes' system in the tangent spaces of their unit-normal rows by a sparse Cholesky that
+// also tests the inertia (SolverMethod::Sqp, SolverOptions::condense_kkt; docs/vtpi.md).
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,7 +51,10 @@ std::vector<double> restore_planes(const Problem& full, const PointsOnlyProblem&
 
 /// SQP (Newton on the KKT conditions) for problems with equality constraints only and
 /// variables that are either free or fixed. Stops when max |g| <= constraint_tolerance and
-/// the dual residual max |grad E + J^T lambda| <= tolerance * max(1, max |lambda|).
+/// the dual residual max |grad E + J^T lambda| <= tolerance * max(1, max |lambda|), or (Ipopt's
+/// acceptable level) when max |g| <= constraint_tolerance and the dual residual <= 1e-6 *
+/// max(1, max |lambda|) for 15 iterations in a row. SolverMethod::Sqp: returns at once, without
+/// iterating, where the problem lacks the per-point structure (see above).
 SolveResult solve_newton(const Problem& problem, const SolverOptions& options, Progress& progress);
 
 }  // namespace facet::vtpi
