@@ -428,7 +428,6 @@ class CondensedLdlt {
   /// planes: optional plane structure of the global unknowns (KKT indices), see TangentCholesky.
   bool analyze(const SpMat& K, int n, const std::vector<int>& group_of,
                std::vector<TangentCholesky::Plane> planes = {}) {
-    n_ = n;
     const int N = K.rows();
     int groups = 0;
     for (int g : group_of) groups = std::max(groups, g + 1);
@@ -441,10 +440,10 @@ class CondensedLdlt {
     }
     for (const Group& g : groups_)
       if (g.x.empty() || g.x.size() > 3 || g.r.size() > 9 || g.x.size() + g.r.size() > 12) return false;
-    local_.assign(N, -1);
+    std::vector<int> local(N, -1);  // position inside its group
     for (const Group& g : groups_) {
-      for (std::size_t a = 0; a < g.x.size(); ++a) local_[g.x[a]] = static_cast<int>(a);
-      for (std::size_t a = 0; a < g.r.size(); ++a) local_[g.r[a]] = static_cast<int>(g.x.size() + a);
+      for (std::size_t a = 0; a < g.x.size(); ++a) local[g.x[a]] = static_cast<int>(a);
+      for (std::size_t a = 0; a < g.r.size(); ++a) local[g.r[a]] = static_cast<int>(g.x.size() + a);
     }
     // Classify every lower-triangle entry.
     std::vector<std::pair<int, int>> gpairs;  // global pattern (row >= col, global numbering)
@@ -461,13 +460,13 @@ class CondensedLdlt {
           const bool rx = r < n, cx = c < n;
           if (rx && cx) {
             if (r != c) return false;  // the primal block must be diagonal
-            g.d_slot.push_back({local_[r], s});
+            g.d_slot.push_back({local[r], s});
           } else if (!rx && !cx) {
             if (r != c) return false;  // rows couple only through the primal variables
-            g.e_slot.push_back({local_[r] - static_cast<int>(g.x.size()), s});
+            g.e_slot.push_back({local[r] - static_cast<int>(g.x.size()), s});
           } else {
             const int row = rx ? c : r, col = rx ? r : c;  // constraint row, primal column
-            g.n_slot.push_back({local_[row] - static_cast<int>(g.x.size()), local_[col], s});
+            g.n_slot.push_back({local[row] - static_cast<int>(g.x.size()), local[col], s});
           }
         } else {  // local - global coupling: a column of C
           const int loc = gr >= 0 ? r : c, glob = gr >= 0 ? c : r;
@@ -475,7 +474,7 @@ class CondensedLdlt {
           auto it = std::find(g.y.begin(), g.y.end(), global_[glob]);
           int yi = static_cast<int>(it - g.y.begin());
           if (it == g.y.end()) g.y.push_back(global_[glob]);
-          g.c_slot.push_back({local_[loc], yi, s});
+          g.c_slot.push_back({local[loc], yi, s});
         }
       }
     for (const Group& g : groups_) {
@@ -566,9 +565,7 @@ class CondensedLdlt {
         using M312 = Eigen::Matrix<double, 3, 12>;
         const M3 N = g.N, Dinv = g.Dinv.asDiagonal();
         const M312 Cx = g.C.topRows(3), Cr = g.C.bottomRows(3);
-        const M3 G3 = G;
-        const Eigen::LLT<M3> llt3(G3);
-        const M312 b = llt3.solve(N * Dinv * Cx - Cr);
+        const M312 b = g.llt.solve(LMat(N * Dinv * Cx - Cr));
         const M312 a = Dinv * (Cx - N.transpose() * b);
         g.schur = Cx.transpose() * a + Cr.transpose() * b;
       } else {
@@ -664,10 +661,10 @@ class CondensedLdlt {
     return out;
   }
 
-  int n_ = 0, rows_in_groups_ = 0, singular_groups_ = 0;
+  int rows_in_groups_ = 0, singular_groups_ = 0;
   bool wrong_inertia_ = false;
   std::vector<Group> groups_;
-  std::vector<int> global_, local_;
+  std::vector<int> global_;
   std::vector<std::pair<int, int>> kgg_;  ///< (K slot, S slot)
   SpMat S_;
   MumpsLdlt global_solver_;
@@ -1344,6 +1341,27 @@ SolveResult solve_newton(const Problem& problem, const SolverOptions& options, P
 
 // ---------------------------------------------------------------- dispatch
 
+namespace {
+
+/// Ipopt after a failed Newton/SQP attempt: from `start` (the problem, or one with the attempt's
+/// iterate as its start), within what is left of the time cap; the result carries the reason and
+/// the attempt's iterations and times.
+SolveResult ipopt_after(const Problem& start, const SolverOptions& options, const SolveResult& attempt,
+                        const std::string& why, Progress& progress) {
+  progress("optimize", -1, "Ipopt (" + why + ")");
+  SolverOptions rest = options;
+  if (options.time_limit > 0) rest.time_limit = options.time_limit - attempt.seconds_total;
+  SolveResult r = solve_ipopt(start, rest, progress);
+  r.method_note = why;
+  r.newton_iterations = attempt.iterations;
+  r.seconds_total += attempt.seconds_total;
+  r.seconds_function += attempt.seconds_function;
+  r.seconds_optimizer += attempt.seconds_optimizer;
+  return r;
+}
+
+}  // namespace
+
 SolveResult solve(const Problem& problem, const SolverOptions& options, Progress& progress) {
   if (options.method == SolverMethod::Ipopt) return solve_ipopt(problem, options, progress);
   if (options.method == SolverMethod::Sqp) {
@@ -1357,16 +1375,7 @@ SolveResult solve(const Problem& problem, const SolverOptions& options, Progress
     const std::string why = sqp.iterations > 0 ? "SQP stopped: " + sqp.status + " after " +
                                                      std::to_string(sqp.iterations) + " iterations"
                                                : sqp.status;
-    progress("optimize", -1, "Ipopt (" + why + ")");
-    SolverOptions rest = options;
-    if (options.time_limit > 0) rest.time_limit = options.time_limit - sqp.seconds_total;
-    SolveResult r = solve_ipopt(problem, rest, progress);
-    r.method_note = why;
-    r.newton_iterations = sqp.iterations;
-    r.seconds_total += sqp.seconds_total;
-    r.seconds_function += sqp.seconds_function;
-    r.seconds_optimizer += sqp.seconds_optimizer;
-    return r;
+    return ipopt_after(problem, options, sqp, why, progress);
   }
   std::string why;
   const auto reduced = eliminate_planes(problem, why);
@@ -1391,9 +1400,6 @@ SolveResult solve(const Problem& problem, const SolverOptions& options, Progress
     newton.max_violation = problem.max_violation(newton.x.data());
     return newton;
   }
-  progress("optimize", -1, "Ipopt (" + why + ")");
-  SolverOptions rest = options;
-  if (options.time_limit > 0) rest.time_limit = options.time_limit - newton.seconds_total;
   // Ipopt continues from Newton's last iterate (planes restored) where that is closer to
   // feasibility than the start, since Newton's homotopy has then done part of the work
   // (sword_quad_dominant.obj: 146 -> 38 Ipopt iterations, a lower energy); else from the start.
@@ -1404,15 +1410,7 @@ SolveResult solve(const Problem& problem, const SolverOptions& options, Progress
     from_newton.start = newton.x;
     why += "; Ipopt started from Newton's last iterate";
   }
-  SolveResult r = solve_ipopt(warm ? from_newton : problem, rest, progress);
-  r.method_note = why;
-  if (reduced) {
-    r.newton_iterations = newton.iterations;
-    r.seconds_total += newton.seconds_total;
-    r.seconds_function += newton.seconds_function;
-    r.seconds_optimizer += newton.seconds_optimizer;
-  }
-  return r;
+  return ipopt_after(warm ? from_newton : problem, options, newton, why, progress);
 }
 
 }  // namespace facet::vtpi
