@@ -123,6 +123,10 @@ void record_output(json& report, const std::filesystem::path& path) {
   report["files_written"].push_back(path.string());
 }
 
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  write_file_atomically(path, [&](std::ostream& out) { out << text; });
+}
+
 void say(const CommonOptions& options, const std::string& line) {
   if (!options.quiet) std::cout << line << std::endl;
 }

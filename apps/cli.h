@@ -46,6 +46,9 @@ void run(const std::string& command, const CommonOptions& options,
 /// Appends a written file to report["files_written"].
 void record_output(json& report, const std::filesystem::path& path);
 
+/// Writes `text` to `path` atomically (temporary file, then rename).
+void write_text(const std::filesystem::path& path, const std::string& text);
+
 /// Prints a line on stdout unless --quiet.
 void say(const CommonOptions& options, const std::string& line);
 

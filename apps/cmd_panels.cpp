@@ -107,7 +107,7 @@ int run_panels(const PanelsOptions& o, json& report) {
                           {"row_width", o.sheet_width}};
   }
   auto write = [&](const std::string& path, const std::string& text) {
-    write_file_atomically(path, [&](std::ostream& out) { out << text; });
+    write_text(path, text);
     record_output(report, path);
   };
   if (!o.csv.empty()) {

@@ -43,10 +43,6 @@ json minima_json(const std::vector<vtpi::InequalityMinimum>& v) {
 }
 
 
-void write_text(const fs::path& path, const std::string& text) {
-  write_file_atomically(path, [&](std::ostream& out) { out << text; });
-}
-
 std::string num(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -210,7 +206,7 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
              num(p[1]) + "," + num(p[2]) + "," + std::to_string(valence[nv + j]) + "," +
              (rep != static_cast<int>(j) ? std::to_string(nv + rep) : std::string()) + "\n";
   }
-  write_text(nodes_path, nodes);
+  cli::write_text(nodes_path, nodes);
   cli::record_output(report, nodes_path);
   std::string struts = "id,primal_node,dual_node,length\n";
   double lmin = INFINITY, lmax = 0, lsum = 0;
@@ -221,7 +217,7 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
     struts += std::to_string(k) + "," + std::to_string(s[0]) + "," + std::to_string(nv + s[1]) +
               "," + num(len) + "\n";
   }
-  write_text(struts_csv, struts);
+  cli::write_text(struts_csv, struts);
   cli::record_output(report, struts_csv);
   t["write"] = clock.seconds();
   report["frame"] = {{"primal_nodes", nv},

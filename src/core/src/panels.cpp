@@ -289,9 +289,9 @@ void write_outlines_svg(std::ostream& out, const PanelSchedule& s, const Outline
 void write_outlines_dxf(std::ostream& out, const PanelSchedule& s, const OutlineLayout& l) {
   auto code = [&](int c, const std::string& value) { out << c << '\n' << value << '\n'; };
   auto num = [&](int c, double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    code(c, buf);
+    out << c << '\n';
+    put(out, x);
+    out << '\n';
   };
   code(0, "SECTION"), code(2, "ENTITIES");
   for (std::size_t i = 0; i < s.panels.size(); ++i) {
