@@ -17,10 +17,14 @@ void expect_schedule_faithful(const facet::PolyMesh& mesh, const std::string& na
   SCOPED_TRACE(name);
   const facet::PanelSchedule s = facet::panel_schedule(mesh);
   ASSERT_EQ(s.panels.size(), mesh.n_faces());
+  for (const auto& p : s.panels) facet::test::expect_faithful_panel(mesh, p);
+  // The total against the faces' vector areas, computed here from the mesh itself.
   double area = 0;
-  for (const auto& p : s.panels) {
-    facet::test::expect_faithful_panel(mesh, p);
-    area += p.area;
+  for (auto f : mesh.faces()) {
+    const auto c = facet::face_corners(mesh, f);
+    facet::Vec3 a = facet::Vec3::Zero();
+    for (std::size_t k = 0; k < c.size(); ++k) a += 0.5 * c[k].cross(c[(k + 1) % c.size()]);
+    area += a.norm();
   }
   EXPECT_NEAR(s.total_area, area, 1e-9 * area);
   EXPECT_LE(s.total_area, s.total_rect_area * (1 + 1e-12));
