@@ -1,7 +1,6 @@
 #include "facet/vtpi/newton.h"
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
@@ -13,6 +12,7 @@
 
 #include "facet/core/errors.h"
 #include "facet/core/report.h"
+#include "facet/vtpi/block_cholesky.h"
 #include "facet/vtpi/terms.h"
 
 namespace facet::vtpi {
@@ -228,7 +228,8 @@ class MumpsLdlt {
 /// (ours): [A, B^T; B, 0] with one row b_i^T dn_i = r_i per plane. With dn_i = T_i t_i +
 /// b_i r_i / |b_i|^2 (T_i an orthonormal basis of b_i's complement) the rows are met exactly and
 /// P^T A P over (t_i, h_i), 3 unknowns per plane, is positive definite exactly when the system
-/// has the inertia of a minimizer (the null-space theorem), so one sparse Cholesky factorizes it
+/// has the inertia of a minimizer (the null-space theorem), so one sparse Cholesky (3 x 3 blocks,
+/// BlockCholesky3) factorizes it
 /// and tests the inertia. The rows' own regularization (-delta_c on their diagonal) is ignored:
 /// unit-normal rows never degenerate.
 class TangentCholesky {
@@ -276,31 +277,11 @@ class TangentCholesky {
       }
     blocks_.assign(block_of.size(), Block{});
     for (const auto& [pq, b] : block_of) blocks_[b].p = pq.first, blocks_[b].q = pq.second;
-    // Reduced pattern: 3 x 3 per block (p >= q); lower triangle.
-    const int np = static_cast<int>(planes.size());
-    std::vector<Eigen::Triplet<double>> t;
-    for (const Block& b : blocks_)
-      for (int a = 0; a < 3; ++a)
-        for (int c = 0; c < 3; ++c) {
-          const int r = 3 * b.p + a, col = 3 * b.q + c;
-          if (r >= col) t.emplace_back(r, col, 0.0);
-        }
-    for (int k = 0; k < 3 * np; ++k) t.emplace_back(k, k, 0.0);
-    R_.resize(3 * np, 3 * np);
-    R_.setFromTriplets(t.begin(), t.end());
-    R_.makeCompressed();
-    auto slot = [&](int r, int c) {
-      const int* begin = R_.innerIndexPtr() + R_.outerIndexPtr()[c];
-      const int* end = R_.innerIndexPtr() + R_.outerIndexPtr()[c + 1];
-      return static_cast<int>(std::lower_bound(begin, end, r) - R_.innerIndexPtr());
-    };
-    for (Block& b : blocks_)
-      for (int a = 0; a < 3; ++a)
-        for (int c = 0; c < 3; ++c) {
-          const int r = 3 * b.p + a, col = 3 * b.q + c;
-          b.slot[a][c] = r >= col ? slot(r, col) : -1;
-        }
-    llt_.analyzePattern(R_);
+    // Reduced system: one 3 x 3 block per plane pair.
+    std::vector<std::pair<int, int>> pattern;
+    for (const Block& b : blocks_) pattern.emplace_back(b.p, b.q);
+    chol_.analyze(static_cast<int>(planes.size()), pattern);
+    for (Block& b : blocks_) b.slot = chol_.slot(b.p, b.q);
     ng_ = ng;
     return true;
   }
@@ -326,19 +307,17 @@ class TangentCholesky {
       P_[p].block<3, 1>(0, 0) = t1, P_[p].block<3, 1>(0, 1) = t2;
       P_[p](3, 2) = planes_[p].h >= 0 ? 1.0 : 0.0;
     }
-    double* R = R_.valuePtr();
-    std::fill(R, R + R_.nonZeros(), 0.0);
+    chol_.clear();
+    Eigen::Matrix3d* R = chol_.values();
     for (Block& b : blocks_) {
       const Eigen::Matrix3d red = P_[b.p].transpose() * b.A * P_[b.q];
-      for (int a = 0; a < 3; ++a)
-        for (int c = 0; c < 3; ++c)
-          if (b.slot[a][c] >= 0) R[b.slot[a][c]] += red(a, c);
+      if (b.slot.transposed) R[b.slot.index] += red.transpose();
+      else R[b.slot.index] += red;
     }
     // Planes without an offset: a unit diagonal for their unused third unknown.
     for (int p = 0; p < np; ++p)
-      if (planes_[p].h < 0) R[diag_slot(3 * p + 2)] = 1.0;
-    llt_.factorize(R_);
-    return llt_.info() == Eigen::Success;
+      if (planes_[p].h < 0) R[chol_.slot(p, p).index](2, 2) = 1.0;
+    return chol_.factorize();
   }
 
   Eigen::VectorXd solve(const Eigen::VectorXd& rg) const {
@@ -362,7 +341,7 @@ class TangentCholesky {
     const std::vector<Eigen::Vector4d> Ay0 = times_A(y0);
     Eigen::VectorXd rw(3 * np);
     for (int p = 0; p < np; ++p) rw.segment<3>(3 * p) = P_[p].transpose() * (ry[p] - Ay0[p]);
-    const Eigen::VectorXd w = llt_.solve(rw);
+    const Eigen::VectorXd w = chol_.solve(rw);
     std::vector<Eigen::Vector4d> y(np);
     for (int p = 0; p < np; ++p) y[p] = P_[p] * w.segment<3>(3 * p) + y0[p];
     const std::vector<Eigen::Vector4d> Ay = times_A(y);
@@ -381,7 +360,7 @@ class TangentCholesky {
   struct Block {
     int p = 0, q = 0;
     Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
-    int slot[3][3];
+    BlockCholesky3::Slot slot;  ///< of the reduced block P_p^T A P_q
   };
   struct Entry {
     int slot, block, a, c;
@@ -389,11 +368,6 @@ class TangentCholesky {
   struct BEntry {
     int slot, plane, comp;
   };
-  int diag_slot(int k) const {
-    const int* begin = R_.innerIndexPtr() + R_.outerIndexPtr()[k];
-    const int* end = R_.innerIndexPtr() + R_.outerIndexPtr()[k + 1];
-    return static_cast<int>(std::lower_bound(begin, end, k) - R_.innerIndexPtr());
-  }
   std::vector<Plane> planes_;
   std::vector<std::pair<int, int>> role_;  ///< per global index: (plane, 0-2 normal, 3 offset, 4 row)
   std::vector<Entry> entries_;
@@ -401,8 +375,7 @@ class TangentCholesky {
   std::vector<Block> blocks_;
   std::vector<Eigen::Vector3d> bvec_;
   std::vector<Eigen::Matrix<double, 4, 3>> P_;
-  SpMat R_;
-  Eigen::SimplicialLLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> llt_;
+  BlockCholesky3 chol_;  ///< of P^T A P
   int ng_ = 0;
 };
 
@@ -417,10 +390,12 @@ class TangentCholesky {
 /// negative pivot per row, so the KKT matrix's negative pivots are the groups' rows plus the
 /// global system's (Haynsworth).
 class CondensedLdlt {
-  // Small dense blocks without heap allocations: at most 3 primal unknowns + 9 rows per group,
-  // at most 16 global unknowns coupled to it.
+  // Small dense temporaries without heap allocations: at most 3 primal unknowns + 9 rows per
+  // group, at most 16 global unknowns coupled to it.
   using LMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16>;
-  using LVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 16, 1>;
+  using M3 = Eigen::Matrix3d;
+  using M312 = Eigen::Matrix<double, 3, 12>;
+  using V12 = Eigen::Matrix<double, 12, 1>;
 
  public:
   /// group_of: per KKT index (free variables, then rows), its group or -1 (global). Returns
@@ -477,17 +452,25 @@ class CondensedLdlt {
           g.c_slot.push_back({local[loc], yi, s});
         }
       }
-    for (const Group& g : groups_) {
+    for (Group& g : groups_) {
       if (g.d_slot.size() != g.x.size()) return false;  // every primal diagonal present
       if (g.y.size() > 16) return false;
+      // The coupled global unknowns in ascending order: then the Schur block's lower triangle
+      // is the global system's.
+      std::vector<int> order(g.y.size());
+      for (std::size_t a = 0; a < order.size(); ++a) order[a] = static_cast<int>(a);
+      std::sort(order.begin(), order.end(), [&](int a, int b) { return g.y[a] < g.y[b]; });
+      std::vector<int> pos(order.size()), y(order.size());
+      for (std::size_t a = 0; a < order.size(); ++a) pos[order[a]] = static_cast<int>(a), y[a] = g.y[order[a]];
+      g.y = y;
+      for (auto& e : g.c_slot) e[1] = pos[e[1]];
     }
     // Global pattern: K's global block plus every group's Schur block.
     for (const auto& e : kgg) gpairs.emplace_back(e[0], e[1]);
     for (int k = 0; k < ng; ++k) gpairs.emplace_back(k, k);
     for (const Group& g : groups_)
-      for (int a : g.y)
-        for (int b : g.y)
-          if (a >= b) gpairs.emplace_back(a, b);
+      for (std::size_t b = 0; b < g.y.size(); ++b)
+        for (std::size_t a = b; a < g.y.size(); ++a) gpairs.emplace_back(g.y[a], g.y[b]);
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(gpairs.size());
     for (const auto& [a, b] : gpairs) t.emplace_back(a, b, 0.0);
@@ -502,11 +485,18 @@ class CondensedLdlt {
     };
     kgg_.clear();
     for (const auto& e : kgg) kgg_.push_back({e[2], gslot(e[0], e[1])});
+    points_.clear();
     for (Group& g : groups_) {
+      // Schur entries (a, b), a >= b, column by column.
       const int ny = static_cast<int>(g.y.size());
-      g.s_slot.assign(ny * ny, -1);
-      for (int a = 0; a < ny; ++a)
-        for (int b = 0; b < ny; ++b) g.s_slot[a * ny + b] = g.y[a] >= g.y[b] ? gslot(g.y[a], g.y[b]) : -1;
+      g.s_slot.clear();
+      for (int b = 0; b < ny; ++b)
+        for (int a = b; a < ny; ++a) g.s_slot.push_back(gslot(g.y[a], g.y[b]));
+      g.point = -1;
+      if (g.x.size() == 3 && g.r.size() == 3 && ny == 12) {
+        g.point = static_cast<int>(points_.size());
+        points_.emplace_back();
+      }
     }
     use_tangent_ = false;
     if (!planes.empty()) {
@@ -521,6 +511,7 @@ class CondensedLdlt {
     if (!use_tangent_) global_solver_.analyze(S_, true);
     rows_in_groups_ = 0;
     for (const Group& g : groups_) rows_in_groups_ += static_cast<int>(g.r.size());
+    rg_.resize(ng);
     return true;
   }
 
@@ -534,55 +525,16 @@ class CondensedLdlt {
     // group order, so the sums are the same for any thread count.
 #pragma omp parallel for schedule(static) reduction(+ : wrong, singular) if (ngroups > 2000)
     for (int gi = 0; gi < ngroups; ++gi) {
-      Group& g = groups_[gi];
-      g.ok = false;
-      const int nx = static_cast<int>(g.x.size()), nr = static_cast<int>(g.r.size());
-      const int ny = static_cast<int>(g.y.size()), nl = nx + nr;
-      g.D.setZero(nx);
-      for (const auto& [a, s] : g.d_slot) g.D[a] = K[s];
-      if ((g.D.array() <= 0).any()) {
-        ++wrong;
-        continue;
-      }
-      g.N.setZero(nr, nx);
-      for (const auto& [r, c, s] : g.n_slot) g.N(r, c) += K[s];
-      g.Dinv = g.D.cwiseInverse();
-      LMat G = (g.N * g.Dinv.asDiagonal()).lazyProduct(g.N.transpose());
-      for (const auto& [r, s] : g.e_slot) G(r, r) -= K[s];
-      if (nr > 0) {
-        g.llt.compute(G);
-        if (g.llt.info() != Eigen::Success) {
-          ++singular;
-          continue;
-        }
-      }
-      g.C.setZero(nl, ny);
-      for (const auto& [l, yi, s] : g.c_slot) g.C(l, yi) += K[s];
-      g.schur.resize(ny, ny);
-      if (nx == 3 && nr == 3 && ny == 12) {
-        // The common case (an interior point of a triangle mesh's dual) in fixed sizes.
-        using M3 = Eigen::Matrix3d;
-        using M312 = Eigen::Matrix<double, 3, 12>;
-        const M3 N = g.N, Dinv = g.Dinv.asDiagonal();
-        const M312 Cx = g.C.topRows(3), Cr = g.C.bottomRows(3);
-        const M312 b = g.llt.solve(LMat(N * Dinv * Cx - Cr));
-        const M312 a = Dinv * (Cx - N.transpose() * b);
-        g.schur = Cx.transpose() * a + Cr.transpose() * b;
-      } else {
-        g.schur = g.C.transpose().lazyProduct(apply_inverse(g, g.C));
-      }
-      g.ok = true;
+      const int status = groups_[gi].point >= 0 ? eliminate_point(groups_[gi], K) : eliminate(groups_[gi], K);
+      wrong += status == 1, singular += status == 2;
     }
     wrong_inertia_ = wrong > 0;
     singular_groups_ = singular;
-    if (!wrong_inertia_ && singular_groups_ == 0)
-      for (const Group& g : groups_) {
-        const int ny = static_cast<int>(g.y.size());
-        for (int a = 0; a < ny; ++a)
-          for (int b = 0; b < ny; ++b)
-            if (const int slot = g.s_slot[a * ny + b]; slot >= 0) S[slot] -= g.schur(a, b);
-      }
     if (wrong_inertia_ || singular_groups_ > 0) return true;
+    for (const Group& g : groups_) {
+      const double* schur = g.point >= 0 ? points_[g.point].schur : g.schur.data();
+      for (std::size_t k = 0; k < g.s_slot.size(); ++k) S[g.s_slot[k]] -= schur[k];
+    }
     if (use_tangent_) {
       if (!tangent_.factorize(S)) wrong_inertia_ = true;
       return true;
@@ -606,47 +558,144 @@ class CondensedLdlt {
   }
 
   Eigen::VectorXd solve(const Eigen::VectorXd& b) {
-    Eigen::VectorXd rg(S_.rows());
     for (int k = 0; k < b.size(); ++k)
-      if (global_[k] >= 0) rg[global_[k]] = b[k];
-    std::vector<LMat> f(groups_.size());
-    for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
-      const Group& g = groups_[gi];
-      f[gi].resize(g.x.size() + g.r.size(), 1);
-      for (std::size_t a = 0; a < g.x.size(); ++a) f[gi](a, 0) = b[g.x[a]];
-      for (std::size_t a = 0; a < g.r.size(); ++a) f[gi](g.x.size() + a, 0) = b[g.r[a]];
-      const LMat z0 = apply_inverse(g, f[gi]);
-      const LMat cz = g.C.transpose() * z0;
-      for (std::size_t a = 0; a < g.y.size(); ++a) rg[g.y[a]] -= cz(a, 0);
+      if (global_[k] >= 0) rg_[global_[k]] = b[k];
+    // Forward: the groups' right-hand sides onto the global system, rg -= C^T M^-1 f.
+    for (const Group& g : groups_) {
+      if (g.point >= 0) {
+        const Point& p = points_[g.point];
+        Eigen::Vector3d fx, fr;
+        for (int a = 0; a < 3; ++a) fx[a] = b[g.x[a]], fr[a] = b[g.r[a]];
+        Eigen::Vector3d zx, zr;
+        p.apply_inverse(fx, fr, zx, zr);
+        const V12 cz = p.C.topRows<3>().transpose() * zx + p.C.bottomRows<3>().transpose() * zr;
+        for (int a = 0; a < 12; ++a) rg_[g.y[a]] -= cz[a];
+      } else {
+        const LMat cz = g.C.transpose() * apply_inverse(g, rhs_of(g, b));
+        for (std::size_t a = 0; a < g.y.size(); ++a) rg_[g.y[a]] -= cz(a, 0);
+      }
     }
-    const Eigen::VectorXd y = use_tangent_ ? tangent_.solve(rg) : global_solver_.solve(rg);
+    const Eigen::VectorXd y = use_tangent_ ? tangent_.solve(rg_) : global_solver_.solve(rg_);
     Eigen::VectorXd x(b.size());
     for (int k = 0; k < b.size(); ++k)
       if (global_[k] >= 0) x[k] = y[global_[k]];
-    for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
+    // Backward: each group's unknowns from M z = f - C y.
+    const int ngroups = static_cast<int>(groups_.size());
+#pragma omp parallel for schedule(static) if (ngroups > 2000)
+    for (int gi = 0; gi < ngroups; ++gi) {
       const Group& g = groups_[gi];
-      LMat yl(g.y.size(), 1);
-      for (std::size_t a = 0; a < g.y.size(); ++a) yl(a, 0) = y[g.y[a]];
-      const LMat z = apply_inverse(g, f[gi] - g.C * yl);
-      for (std::size_t a = 0; a < g.x.size(); ++a) x[g.x[a]] = z(a, 0);
-      for (std::size_t a = 0; a < g.r.size(); ++a) x[g.r[a]] = z(g.x.size() + a, 0);
+      if (g.point >= 0) {
+        const Point& p = points_[g.point];
+        V12 yl;
+        for (int a = 0; a < 12; ++a) yl[a] = y[g.y[a]];
+        Eigen::Vector3d fx = -p.C.topRows<3>() * yl, fr = -p.C.bottomRows<3>() * yl;
+        for (int a = 0; a < 3; ++a) fx[a] += b[g.x[a]], fr[a] += b[g.r[a]];
+        Eigen::Vector3d zx, zr;
+        p.apply_inverse(fx, fr, zx, zr);
+        for (int a = 0; a < 3; ++a) x[g.x[a]] = zx[a], x[g.r[a]] = zr[a];
+      } else {
+        LMat yl(g.y.size(), 1);
+        for (std::size_t a = 0; a < g.y.size(); ++a) yl(a, 0) = y[g.y[a]];
+        const LMat z = apply_inverse(g, rhs_of(g, b) - g.C * yl);
+        for (std::size_t a = 0; a < g.x.size(); ++a) x[g.x[a]] = z(a, 0);
+        for (std::size_t a = 0; a < g.r.size(); ++a) x[g.r[a]] = z(g.x.size() + a, 0);
+      }
     }
     return x;
   }
 
  private:
   struct Group {
-    std::vector<int> x, r, y;                  ///< KKT indices (x, r), global indices (y)
+    std::vector<int> x, r, y;                  ///< KKT indices (x, r), global indices (y, ascending)
     std::vector<std::pair<int, int>> d_slot;   ///< (local primal, K slot) of the diagonal
     std::vector<std::pair<int, int>> e_slot;   ///< (local row, K slot) of the rows' diagonal
     std::vector<std::array<int, 3>> n_slot;    ///< (local row, local primal, K slot)
     std::vector<std::array<int, 3>> c_slot;    ///< (local index, y position, K slot)
-    std::vector<int> s_slot;                   ///< global slot of Schur entry (a, b), -1 above
-    LVec D, Dinv;
-    LMat N, C, schur;
-    bool ok = false;
-    Eigen::LLT<LMat> llt;                      ///< of G = N D^-1 N^T - E
+    std::vector<int> s_slot;                   ///< global slot of Schur entry (a >= b), by columns
+    int point = -1;                            ///< index in points_ (the common case), else -1
+    // The general case (any other sizes):
+    Eigen::VectorXd D, Dinv;
+    Eigen::MatrixXd N, C;
+    std::vector<double> schur;                 ///< in s_slot's order
+    Eigen::LLT<Eigen::MatrixXd> llt;           ///< of G = N D^-1 N^T - E
   };
+  /// The common group in fixed sizes: an interior point of a triangle mesh's dual, its 3
+  /// coordinates, its 3 intersection rows and the 12 unknowns of its 3 planes.
+  struct Point {
+    M3 N, L;                                   ///< rows' Jacobian; Cholesky factor of G
+    Eigen::Vector3d dinv;                      ///< D^-1
+    Eigen::Matrix<double, 6, 12> C;            ///< coupling to the planes
+    double schur[78];                          ///< C^T M^-1 C, lower triangle by columns
+    /// [zx; zr] = M^-1 [fx; fr]: zr = G^-1 (N D^-1 fx - fr), zx = D^-1 (fx - N^T zr).
+    void apply_inverse(const Eigen::Vector3d& fx, const Eigen::Vector3d& fr, Eigen::Vector3d& zx,
+                       Eigen::Vector3d& zr) const {
+      zr = N * dinv.cwiseProduct(fx) - fr;
+      L.triangularView<Eigen::Lower>().solveInPlace(zr);
+      L.transpose().triangularView<Eigen::Upper>().solveInPlace(zr);
+      zx = dinv.cwiseProduct(fx - N.transpose() * zr);
+    }
+  };
+
+  /// 0: eliminated; 1: a primal diagonal not positive (wrong inertia); 2: G singular.
+  int eliminate_point(const Group& g, const double* K) {
+    Point& p = points_[g.point];
+    Eigen::Vector3d D;
+    for (const auto& [a, s] : g.d_slot) D[a] = K[s];
+    if ((D.array() <= 0).any()) return 1;
+    p.dinv = D.cwiseInverse();
+    p.N.setZero();
+    for (const auto& [r, c, s] : g.n_slot) p.N(r, c) += K[s];
+    M3 G = p.N * p.dinv.asDiagonal() * p.N.transpose();
+    for (const auto& [r, s] : g.e_slot) G(r, r) -= K[s];
+    const Eigen::LLT<M3> llt(G);
+    if (llt.info() != Eigen::Success) return 2;
+    p.L = llt.matrixL();
+    p.C.setZero();
+    for (const auto& [l, yi, s] : g.c_slot) p.C(l, yi) += K[s];
+    // C^T M^-1 C = Cx^T D^-1 Cx - U^T U with U = L^-1 (N D^-1 Cx - Cr).
+    const M312 Cx = p.C.topRows<3>();
+    // (Coefficient-based products and substitution: Eigen's blocked kernels cost more at
+    // these sizes.)
+    M312 U = (p.N * p.dinv.asDiagonal()).lazyProduct(Cx) - p.C.bottomRows<3>();
+    const M3& L = p.L;
+    U.row(0) /= L(0, 0);
+    U.row(1) = (U.row(1) - L(1, 0) * U.row(0)) / L(1, 1);
+    U.row(2) = (U.row(2) - L(2, 0) * U.row(0) - L(2, 1) * U.row(1)) / L(2, 2);
+    const M312 DCx = p.dinv.asDiagonal() * Cx;
+    double* out = p.schur;
+    for (int b = 0; b < 12; ++b)
+      for (int a = b; a < 12; ++a) *out++ = Cx.col(a).dot(DCx.col(b)) - U.col(a).dot(U.col(b));
+    return 0;
+  }
+  int eliminate(Group& g, const double* K) {
+    const int nx = static_cast<int>(g.x.size()), nr = static_cast<int>(g.r.size());
+    const int ny = static_cast<int>(g.y.size()), nl = nx + nr;
+    g.D.setZero(nx);
+    for (const auto& [a, s] : g.d_slot) g.D[a] = K[s];
+    if ((g.D.array() <= 0).any()) return 1;
+    g.N.setZero(nr, nx);
+    for (const auto& [r, c, s] : g.n_slot) g.N(r, c) += K[s];
+    g.Dinv = g.D.cwiseInverse();
+    if (nr > 0) {
+      LMat G = (g.N * g.Dinv.asDiagonal()).lazyProduct(g.N.transpose());
+      for (const auto& [r, s] : g.e_slot) G(r, r) -= K[s];
+      g.llt.compute(G);
+      if (g.llt.info() != Eigen::Success) return 2;
+    }
+    g.C.setZero(nl, ny);
+    for (const auto& [l, yi, s] : g.c_slot) g.C(l, yi) += K[s];
+    const LMat sc = g.C.transpose().lazyProduct(apply_inverse(g, g.C));
+    g.schur.clear();
+    for (int b = 0; b < ny; ++b)
+      for (int a = b; a < ny; ++a) g.schur.push_back(sc(a, b));
+    return 0;
+  }
+  static LMat rhs_of(const Group& g, const Eigen::VectorXd& b) {
+    LMat f(g.x.size() + g.r.size(), 1);
+    for (std::size_t a = 0; a < g.x.size(); ++a) f(a, 0) = b[g.x[a]];
+    for (std::size_t a = 0; a < g.r.size(); ++a) f(g.x.size() + a, 0) = b[g.r[a]];
+    return f;
+  }
   /// M^-1 F for M = [D, N^T; N, E]: b = G^-1 (N D^-1 f - g), a = D^-1 (f - N^T b).
   static LMat apply_inverse(const Group& g, const LMat& F) {
     const int nx = static_cast<int>(g.x.size()), nr = static_cast<int>(g.r.size());
@@ -664,8 +713,10 @@ class CondensedLdlt {
   int rows_in_groups_ = 0, singular_groups_ = 0;
   bool wrong_inertia_ = false;
   std::vector<Group> groups_;
+  std::vector<Point> points_;
   std::vector<int> global_;
   std::vector<std::pair<int, int>> kgg_;  ///< (K slot, S slot)
+  Eigen::VectorXd rg_;                    ///< global right-hand side (solve's workspace)
   SpMat S_;
   MumpsLdlt global_solver_;
   TangentCholesky tangent_;
