@@ -485,19 +485,33 @@ class CondensedLdlt {
     };
     kgg_.clear();
     for (const auto& e : kgg) kgg_.push_back({e[2], gslot(e[0], e[1])});
-    points_.clear();
+    rows_in_groups_ = 0, max_group_rows_ = 0;
+    for (const Group& g : groups_) {
+      rows_in_groups_ += static_cast<int>(g.r.size());
+      max_group_rows_ = std::max(max_group_rows_, static_cast<int>(g.r.size()));
+    }
+    points_.clear(), point_n_.clear(), point_c_.clear();
     for (Group& g : groups_) {
       // Schur entries (a, b), a >= b, column by column.
       const int ny = static_cast<int>(g.y.size());
       g.s_slot.clear();
       for (int b = 0; b < ny; ++b)
         for (int a = b; a < ny; ++a) g.s_slot.push_back(gslot(g.y[a], g.y[b]));
-      g.point = -1;
-      if (g.x.size() == 3 && g.r.size() == 3 && ny == 12) {
-        g.point = static_cast<int>(points_.size());
-        points_.emplace_back();
-      }
+      if (!is_point(g)) continue;
+      // The common case: everything it needs in one contiguous record.
+      Point& p = points_.emplace_back();
+      std::copy(g.x.begin(), g.x.end(), p.x), std::copy(g.r.begin(), g.r.end(), p.r);
+      std::copy(g.y.begin(), g.y.end(), p.y), std::copy(g.s_slot.begin(), g.s_slot.end(), p.s);
+      for (const auto& [a, slot] : g.d_slot) p.d[a] = slot;
+      for (const auto& [r, slot] : g.e_slot) p.e[r] = slot;
+      p.n_begin = static_cast<int>(point_n_.size());
+      for (const auto& [r, c, slot] : g.n_slot) point_n_.push_back({3 * c + r, slot});
+      p.n_end = static_cast<int>(point_n_.size());
+      p.c_begin = static_cast<int>(point_c_.size());
+      for (const auto& [l, yi, slot] : g.c_slot) point_c_.push_back({6 * yi + l, slot});
+      p.c_end = static_cast<int>(point_c_.size());
     }
+    groups_.erase(std::remove_if(groups_.begin(), groups_.end(), is_point), groups_.end());  // the others stay
     use_tangent_ = false;
     if (!planes.empty()) {
       for (auto& pl : planes) {
@@ -509,8 +523,6 @@ class CondensedLdlt {
       global_rows_ = static_cast<int>(planes.size());
     }
     if (!use_tangent_) global_solver_.analyze(S_, true);
-    rows_in_groups_ = 0;
-    for (const Group& g : groups_) rows_in_groups_ += static_cast<int>(g.r.size());
     rg_.resize(ng);
     return true;
   }
@@ -520,21 +532,25 @@ class CondensedLdlt {
     std::fill(S, S + S_.nonZeros(), 0.0);
     for (const auto& [ks, ss] : kgg_) S[ss] += K[ks];
     int wrong = 0, singular = 0;
-    const int ngroups = static_cast<int>(groups_.size());
+    const int npoints = static_cast<int>(points_.size()), ngroups = static_cast<int>(groups_.size());
     // Groups in parallel (each writes only its own members), then the Schur blocks serially in
     // group order, so the sums are the same for any thread count.
-#pragma omp parallel for schedule(static) reduction(+ : wrong, singular) if (ngroups > 2000)
+#pragma omp parallel for schedule(static) reduction(+ : wrong, singular) if (npoints > 2000)
+    for (int pi = 0; pi < npoints; ++pi) {
+      const int status = eliminate(points_[pi], K);
+      wrong += status == 1, singular += status == 2;
+    }
     for (int gi = 0; gi < ngroups; ++gi) {
-      const int status = groups_[gi].point >= 0 ? eliminate_point(groups_[gi], K) : eliminate(groups_[gi], K);
+      const int status = eliminate(groups_[gi], K);
       wrong += status == 1, singular += status == 2;
     }
     wrong_inertia_ = wrong > 0;
     singular_groups_ = singular;
     if (wrong_inertia_ || singular_groups_ > 0) return true;
-    for (const Group& g : groups_) {
-      const double* schur = g.point >= 0 ? points_[g.point].schur : g.schur.data();
-      for (std::size_t k = 0; k < g.s_slot.size(); ++k) S[g.s_slot[k]] -= schur[k];
-    }
+    for (const Point& p : points_)
+      for (int k = 0; k < 78; ++k) S[p.s[k]] -= p.schur[k];
+    for (const Group& g : groups_)
+      for (std::size_t k = 0; k < g.s_slot.size(); ++k) S[g.s_slot[k]] -= g.schur[k];
     if (use_tangent_) {
       if (!tangent_.factorize(S)) wrong_inertia_ = true;
       return true;
@@ -551,55 +567,45 @@ class CondensedLdlt {
     return singular_groups_ > 0 ? singular_groups_ : (use_tangent_ ? 0 : global_solver_.null_pivots());
   }
   bool tangent() const { return use_tangent_; }
-  int max_group_rows() const {
-    std::size_t k = 0;
-    for (const Group& g : groups_) k = std::max(k, g.r.size());
-    return static_cast<int>(k);
-  }
+  int max_group_rows() const { return max_group_rows_; }
 
   Eigen::VectorXd solve(const Eigen::VectorXd& b) {
     for (int k = 0; k < b.size(); ++k)
       if (global_[k] >= 0) rg_[global_[k]] = b[k];
     // Forward: the groups' right-hand sides onto the global system, rg -= C^T M^-1 f.
+    for (const Point& p : points_) {
+      Eigen::Vector3d fx, fr, zx, zr;
+      for (int a = 0; a < 3; ++a) fx[a] = b[p.x[a]], fr[a] = b[p.r[a]];
+      p.apply_inverse(fx, fr, zx, zr);
+      const V12 cz = p.C.topRows<3>().transpose() * zx + p.C.bottomRows<3>().transpose() * zr;
+      for (int a = 0; a < 12; ++a) rg_[p.y[a]] -= cz[a];
+    }
     for (const Group& g : groups_) {
-      if (g.point >= 0) {
-        const Point& p = points_[g.point];
-        Eigen::Vector3d fx, fr;
-        for (int a = 0; a < 3; ++a) fx[a] = b[g.x[a]], fr[a] = b[g.r[a]];
-        Eigen::Vector3d zx, zr;
-        p.apply_inverse(fx, fr, zx, zr);
-        const V12 cz = p.C.topRows<3>().transpose() * zx + p.C.bottomRows<3>().transpose() * zr;
-        for (int a = 0; a < 12; ++a) rg_[g.y[a]] -= cz[a];
-      } else {
-        const LMat cz = g.C.transpose() * apply_inverse(g, rhs_of(g, b));
-        for (std::size_t a = 0; a < g.y.size(); ++a) rg_[g.y[a]] -= cz(a, 0);
-      }
+      const LMat cz = g.C.transpose() * apply_inverse(g, rhs_of(g, b));
+      for (std::size_t a = 0; a < g.y.size(); ++a) rg_[g.y[a]] -= cz(a, 0);
     }
     const Eigen::VectorXd y = use_tangent_ ? tangent_.solve(rg_) : global_solver_.solve(rg_);
     Eigen::VectorXd x(b.size());
     for (int k = 0; k < b.size(); ++k)
       if (global_[k] >= 0) x[k] = y[global_[k]];
     // Backward: each group's unknowns from M z = f - C y.
-    const int ngroups = static_cast<int>(groups_.size());
-#pragma omp parallel for schedule(static) if (ngroups > 2000)
-    for (int gi = 0; gi < ngroups; ++gi) {
-      const Group& g = groups_[gi];
-      if (g.point >= 0) {
-        const Point& p = points_[g.point];
-        V12 yl;
-        for (int a = 0; a < 12; ++a) yl[a] = y[g.y[a]];
-        Eigen::Vector3d fx = -p.C.topRows<3>() * yl, fr = -p.C.bottomRows<3>() * yl;
-        for (int a = 0; a < 3; ++a) fx[a] += b[g.x[a]], fr[a] += b[g.r[a]];
-        Eigen::Vector3d zx, zr;
-        p.apply_inverse(fx, fr, zx, zr);
-        for (int a = 0; a < 3; ++a) x[g.x[a]] = zx[a], x[g.r[a]] = zr[a];
-      } else {
-        LMat yl(g.y.size(), 1);
-        for (std::size_t a = 0; a < g.y.size(); ++a) yl(a, 0) = y[g.y[a]];
-        const LMat z = apply_inverse(g, rhs_of(g, b) - g.C * yl);
-        for (std::size_t a = 0; a < g.x.size(); ++a) x[g.x[a]] = z(a, 0);
-        for (std::size_t a = 0; a < g.r.size(); ++a) x[g.r[a]] = z(g.x.size() + a, 0);
-      }
+    const int npoints = static_cast<int>(points_.size());
+#pragma omp parallel for schedule(static) if (npoints > 2000)
+    for (int pi = 0; pi < npoints; ++pi) {
+      const Point& p = points_[pi];
+      V12 yl;
+      for (int a = 0; a < 12; ++a) yl[a] = y[p.y[a]];
+      Eigen::Vector3d fx = -p.C.topRows<3>() * yl, fr = -p.C.bottomRows<3>() * yl, zx, zr;
+      for (int a = 0; a < 3; ++a) fx[a] += b[p.x[a]], fr[a] += b[p.r[a]];
+      p.apply_inverse(fx, fr, zx, zr);
+      for (int a = 0; a < 3; ++a) x[p.x[a]] = zx[a], x[p.r[a]] = zr[a];
+    }
+    for (const Group& g : groups_) {
+      LMat yl(g.y.size(), 1);
+      for (std::size_t a = 0; a < g.y.size(); ++a) yl(a, 0) = y[g.y[a]];
+      const LMat z = apply_inverse(g, rhs_of(g, b) - g.C * yl);
+      for (std::size_t a = 0; a < g.x.size(); ++a) x[g.x[a]] = z(a, 0);
+      for (std::size_t a = 0; a < g.r.size(); ++a) x[g.r[a]] = z(g.x.size() + a, 0);
     }
     return x;
   }
@@ -612,7 +618,6 @@ class CondensedLdlt {
     std::vector<std::array<int, 3>> n_slot;    ///< (local row, local primal, K slot)
     std::vector<std::array<int, 3>> c_slot;    ///< (local index, y position, K slot)
     std::vector<int> s_slot;                   ///< global slot of Schur entry (a >= b), by columns
-    int point = -1;                            ///< index in points_ (the common case), else -1
     // The general case (any other sizes):
     Eigen::VectorXd D, Dinv;
     Eigen::MatrixXd N, C;
@@ -622,6 +627,9 @@ class CondensedLdlt {
   /// The common group in fixed sizes: an interior point of a triangle mesh's dual, its 3
   /// coordinates, its 3 intersection rows and the 12 unknowns of its 3 planes.
   struct Point {
+    int x[3], r[3], y[12];                     ///< KKT indices, global indices (ascending)
+    int d[3], e[3], s[78];                     ///< K slots of D and E, S slots of the Schur block
+    int n_begin, n_end, c_begin, c_end;        ///< ranges of point_n_ and point_c_
     M3 N, L;                                   ///< rows' Jacobian; Cholesky factor of G
     Eigen::Vector3d dinv;                      ///< D^-1
     Eigen::Matrix<double, 6, 12> C;            ///< coupling to the planes
@@ -636,22 +644,21 @@ class CondensedLdlt {
     }
   };
 
+  static bool is_point(const Group& g) { return g.x.size() == 3 && g.r.size() == 3 && g.y.size() == 12; }
   /// 0: eliminated; 1: a primal diagonal not positive (wrong inertia); 2: G singular.
-  int eliminate_point(const Group& g, const double* K) {
-    Point& p = points_[g.point];
-    Eigen::Vector3d D;
-    for (const auto& [a, s] : g.d_slot) D[a] = K[s];
+  int eliminate(Point& p, const double* K) {
+    const Eigen::Vector3d D(K[p.d[0]], K[p.d[1]], K[p.d[2]]);
     if ((D.array() <= 0).any()) return 1;
     p.dinv = D.cwiseInverse();
     p.N.setZero();
-    for (const auto& [r, c, s] : g.n_slot) p.N(r, c) += K[s];
+    for (int k = p.n_begin; k < p.n_end; ++k) p.N.data()[point_n_[k].first] += K[point_n_[k].second];
     M3 G = p.N * p.dinv.asDiagonal() * p.N.transpose();
-    for (const auto& [r, s] : g.e_slot) G(r, r) -= K[s];
+    for (int r = 0; r < 3; ++r) G(r, r) -= K[p.e[r]];
     const Eigen::LLT<M3> llt(G);
     if (llt.info() != Eigen::Success) return 2;
     p.L = llt.matrixL();
     p.C.setZero();
-    for (const auto& [l, yi, s] : g.c_slot) p.C(l, yi) += K[s];
+    for (int k = p.c_begin; k < p.c_end; ++k) p.C.data()[point_c_[k].first] += K[point_c_[k].second];
     // C^T M^-1 C = Cx^T D^-1 Cx - U^T U with U = L^-1 (N D^-1 Cx - Cr).
     const M312 Cx = p.C.topRows<3>();
     // (Coefficient-based products and substitution: Eigen's blocked kernels cost more at
@@ -710,10 +717,11 @@ class CondensedLdlt {
     return out;
   }
 
-  int rows_in_groups_ = 0, singular_groups_ = 0;
+  int rows_in_groups_ = 0, max_group_rows_ = 0, singular_groups_ = 0;
   bool wrong_inertia_ = false;
-  std::vector<Group> groups_;
-  std::vector<Point> points_;
+  std::vector<Group> groups_;             ///< the other groups
+  std::vector<Point> points_;             ///< the common groups
+  std::vector<std::pair<int, int>> point_n_, point_c_;  ///< (entry of N or C, K slot), by point
   std::vector<int> global_;
   std::vector<std::pair<int, int>> kgg_;  ///< (K slot, S slot)
   Eigen::VectorXd rg_;                    ///< global right-hand side (solve's workspace)
