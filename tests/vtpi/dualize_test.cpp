@@ -202,3 +202,20 @@ TEST(VtpiDualize, SqpHandsOverToIpoptWithoutThePerPointStructure) {
   expect_planar_dual(ico, n, "icosphere with E_norm");
   EXPECT_EQ(n.solve.method, "sqp");
 }
+
+TEST(VtpiDualize, StalledSqpHandsOverToIpopt) {
+  // The SQP stops where its energy falls by less than 0.1 % over `stall_window` iterations;
+  // with a window of one iteration that happens on the way, and Ipopt finishes the job.
+  const PolyMesh torus = generate::torus(16, 8);
+  vtpi::DualizeOptions o;
+  o.count_self_intersections = false;
+  const auto plain = vtpi::dualize(torus, o, Progress::none());
+  expect_planar_dual(torus, plain, "torus");
+  ASSERT_EQ(plain.solve.method, "sqp");
+  o.solver.stall_window = 1;
+  const auto r = vtpi::dualize(torus, o, Progress::none());
+  expect_planar_dual(torus, r, "torus, stalled SQP");
+  EXPECT_EQ(r.solve.method, "ipopt");
+  EXPECT_NE(r.solve.method_note.find("stalled"), std::string::npos) << r.solve.method_note;
+  EXPECT_GT(r.solve.newton_iterations, 0);
+}

@@ -111,6 +111,14 @@ constexpr int kRegularizedRetries = 4;
 /// Iteration cap of the Newton attempt in SolverMethod::Auto before Ipopt takes over.
 constexpr int kAutoNewtonIterations = 500;
 
+/// SolverMethod::Sqp: no fixed cap, but a hand-over to Ipopt once the SQP stalls: the lowest
+/// energy among nearly feasible iterates (violation <= kStallFeasible) has not fallen by
+/// kStallDecrease for kSqpStallWindow iterations. The 12k-triangle decocube dual needs more
+/// than 500 iterations at steady progress (0.35674 -> 0.35230 from iteration 247 to 497),
+/// where Ipopt from the start took 509 iterations and 500 s.
+constexpr int kSqpStallWindow = 250;
+constexpr double kStallDecrease = 1e-3, kStallFeasible = 1e-3;
+
 /// Ipopt's acceptable-level termination defaults.
 constexpr double kAcceptableTol = 1e-6;
 constexpr int kAcceptableIterations = 15;
@@ -228,10 +236,9 @@ class MumpsLdlt {
 /// (ours): [A, B^T; B, 0] with one row b_i^T dn_i = r_i per plane. With dn_i = T_i t_i +
 /// b_i r_i / |b_i|^2 (T_i an orthonormal basis of b_i's complement) the rows are met exactly and
 /// P^T A P over (t_i, h_i), 3 unknowns per plane, is positive definite exactly when the system
-/// has the inertia of a minimizer (the null-space theorem), so one sparse Cholesky (3 x 3 blocks,
-/// BlockCholesky3) factorizes it
-/// and tests the inertia. The rows' own regularization (-delta_c on their diagonal) is ignored:
-/// unit-normal rows never degenerate.
+/// has the inertia of a minimizer (the null-space theorem), so one sparse Cholesky (of 3 x 3
+/// blocks, BlockCholesky3) factorizes it and tests the inertia. The rows' own regularization
+/// (-delta_c on their diagonal) is ignored: unit-normal rows never degenerate.
 class TangentCholesky {
  public:
   struct Plane {
@@ -384,8 +391,10 @@ class TangentCholesky {
 /// and constraint rows that touch only those primal variables among the grouped ones (duals of
 /// triangle meshes under E_pos: per point its 3 coordinates and its intersection rows), every
 /// group is eliminated exactly (its Schur complement onto the remaining "global" unknowns: the
-/// planes and the C_norm rows), and MUMPS factorizes only the global system. For the DECOCUBE's
-/// dual that is 2300 instead of 8108 unknowns. Inertia: a group with D > 0 and
+/// planes and the C_norm rows), and only the global system is factorized (TangentCholesky where
+/// it has the planes' structure, else MUMPS). For the DECOCUBE's dual that is 2300 instead of
+/// 8108 unknowns. The common group (3 coordinates, 3 rows, 3 planes' 12 unknowns) is worked
+/// in fixed sizes (Point). Inertia: a group with D > 0 and
 /// G = N D^-1 N^T - E positive definite (E: the rows' diagonal, -delta_c) has exactly one
 /// negative pivot per row, so the KKT matrix's negative pivots are the groups' rows plus the
 /// global system's (Haynsworth).
@@ -1207,6 +1216,8 @@ SolveResult Sqp::run() {
   }
 
   std::vector<std::pair<double, double>> filter;  // (theta, E) pairs
+  double record_energy = HUGE_VAL;                // stall test: the best nearly feasible E
+  int record_iteration = iterations;              // and where it last fell by kStallDecrease
   int restorations = 0, acceptable_iterations = 0;
   double theta_max = -1, theta_min = 0;
   // Phase 2, SQP on the problem itself (s = 0). No projected Hessians here: with them the
@@ -1243,6 +1254,13 @@ SolveResult Sqp::run() {
     if (iterations >= o_.max_iterations) break;
     if (o_.time_limit > 0 && total.seconds() > o_.time_limit) {
       status = "stopped (time limit)";
+      break;
+    }
+    if (primal_inf <= kStallFeasible &&
+        (std::isinf(record_energy) || E < record_energy - kStallDecrease * std::abs(record_energy)))
+      record_energy = E, record_iteration = iterations;
+    if (o_.stall_window > 0 && iterations - record_iteration >= o_.stall_window) {
+      status = "stalled (no 0.1 % lower energy in " + std::to_string(o_.stall_window) + " iterations)";
       break;
     }
     double dw = 0;
@@ -1424,10 +1442,10 @@ SolveResult ipopt_after(const Problem& start, const SolverOptions& options, cons
 SolveResult solve(const Problem& problem, const SolverOptions& options, Progress& progress) {
   if (options.method == SolverMethod::Ipopt) return solve_ipopt(problem, options, progress);
   if (options.method == SolverMethod::Sqp) {
-    // Capped like auto's Newton attempt, so that a wandering SQP leaves time for Ipopt.
-    SolverOptions capped = options;
-    capped.max_iterations = std::min(options.max_iterations, kAutoNewtonIterations);
-    SolveResult sqp = solve_newton(problem, capped, progress);
+    // Stopped where it stalls, so that a wandering SQP leaves time for Ipopt.
+    SolverOptions watched = options;
+    if (watched.stall_window == 0) watched.stall_window = kSqpStallWindow;
+    SolveResult sqp = solve_newton(problem, watched, progress);
     const bool out_of_time = options.time_limit > 0 && sqp.seconds_total >= options.time_limit;
     if (sqp.success || out_of_time) return sqp;
     // Ipopt from the start: the SQP's last iterate is where it got stuck.

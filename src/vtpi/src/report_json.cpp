@@ -5,6 +5,7 @@ namespace facet::vtpi {
 json to_json(const SolveResult& s) {
   json j;
   j["solver"] = s.method == "newton" ? "Newton/SQP on the points-only form (MUMPS, exact Hessian)"
+                : s.method == "sqp"  ? "SQP on the full VTPI problem (per-point condensed KKT, exact Hessian)"
                                      : "Ipopt 3.11 (MUMPS, exact Hessian)";
   j["method"] = s.method;
   if (!s.method_note.empty()) j["method_note"] = s.method_note;

@@ -20,8 +20,9 @@
 // negative pivots), the same library Ipopt uses, or, where the problem has per-point structure
 // (every point's Hessian block diagonal, its at most 3 intersection rows touching no other
 // point: duals of triangle meshes under E_pos), condensed: each point eliminated exactly, then
-// the planes' system in the tangent spaces of their unit-normal rows by a sparse Cholesky that
-// also tests the inertia (SolverMethod::Sqp, SolverOptions::condense_kkt; docs/vtpi.md).
+// the planes' system in the tangent spaces of their unit-normal rows by a sparse 3 x 3-block
+// Cholesky (BlockCholesky3) that also tests the inertia (SolverMethod::Sqp,
+// SolverOptions::condense_kkt; docs/vtpi.md).
 #include <optional>
 #include <string>
 #include <vector>
