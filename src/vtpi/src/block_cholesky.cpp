@@ -1,6 +1,5 @@
 #include "facet/vtpi/block_cholesky.h"
 
-#include <Eigen/Cholesky>
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -87,11 +86,7 @@ bool BlockCholesky3::factorize() {
       const Eigen::Matrix3d Ljk_t = values_[sjk].transpose();
       for (int s = sjk; s < col_ptr_[k + 1]; ++s) values_[pos_[row_[s]]].noalias() -= values_[s] * Ljk_t;
     }
-    const Eigen::LLT<Eigen::Matrix3d> llt(values_[begin]);
-    if (llt.info() != Eigen::Success) return false;
-    const Eigen::Matrix3d L = llt.matrixL();
-    values_[begin] = L;
-    diag_inv_[j] = L.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity());
+    if (!inverse_cholesky_factor3(values_[begin], diag_inv_[j])) return false;
     const Eigen::Matrix3d inv_t = diag_inv_[j].transpose();
     for (int s = begin + 1; s < end; ++s) values_[s] = (values_[s] * inv_t).eval();  // L_ij = W_ij L_jj^-T
   }

@@ -639,16 +639,14 @@ class CondensedLdlt {
     int x[3], r[3], y[12];                     ///< KKT indices, global indices (ascending)
     int d[3], e[3], s[78];                     ///< K slots of D and E, S slots of the Schur block
     int n_begin, n_end, c_begin, c_end;        ///< ranges of point_n_ and point_c_
-    M3 N, L;                                   ///< rows' Jacobian; Cholesky factor of G
+    M3 N, Linv;                                ///< rows' Jacobian; L^-1 for G = L L^T
     Eigen::Vector3d dinv;                      ///< D^-1
     Eigen::Matrix<double, 6, 12> C;            ///< coupling to the planes
     double schur[78];                          ///< C^T M^-1 C, lower triangle by columns
     /// [zx; zr] = M^-1 [fx; fr]: zr = G^-1 (N D^-1 fx - fr), zx = D^-1 (fx - N^T zr).
     void apply_inverse(const Eigen::Vector3d& fx, const Eigen::Vector3d& fr, Eigen::Vector3d& zx,
                        Eigen::Vector3d& zr) const {
-      zr = N * dinv.cwiseProduct(fx) - fr;
-      L.triangularView<Eigen::Lower>().solveInPlace(zr);
-      L.transpose().triangularView<Eigen::Upper>().solveInPlace(zr);
+      zr = Linv.transpose() * (Linv * (N * dinv.cwiseProduct(fx) - fr));
       zx = dinv.cwiseProduct(fx - N.transpose() * zr);
     }
   };
@@ -663,20 +661,14 @@ class CondensedLdlt {
     for (int k = p.n_begin; k < p.n_end; ++k) p.N.data()[point_n_[k].first] += K[point_n_[k].second];
     M3 G = p.N * p.dinv.asDiagonal() * p.N.transpose();
     for (int r = 0; r < 3; ++r) G(r, r) -= K[p.e[r]];
-    const Eigen::LLT<M3> llt(G);
-    if (llt.info() != Eigen::Success) return 2;
-    p.L = llt.matrixL();
+    if (!inverse_cholesky_factor3(G, p.Linv)) return 2;
+    const M3& Linv = p.Linv;
     p.C.setZero();
     for (int k = p.c_begin; k < p.c_end; ++k) p.C.data()[point_c_[k].first] += K[point_c_[k].second];
-    // C^T M^-1 C = Cx^T D^-1 Cx - U^T U with U = L^-1 (N D^-1 Cx - Cr).
+    // C^T M^-1 C = Cx^T D^-1 Cx - U^T U with U = L^-1 (N D^-1 Cx - Cr), G = L L^T.
+    // (Coefficient-based products: Eigen's blocked kernels cost more at these sizes.)
     const M312 Cx = p.C.topRows<3>();
-    // (Coefficient-based products and substitution: Eigen's blocked kernels cost more at
-    // these sizes.)
-    M312 U = (p.N * p.dinv.asDiagonal()).lazyProduct(Cx) - p.C.bottomRows<3>();
-    const M3& L = p.L;
-    U.row(0) /= L(0, 0);
-    U.row(1) = (U.row(1) - L(1, 0) * U.row(0)) / L(1, 1);
-    U.row(2) = (U.row(2) - L(2, 0) * U.row(0) - L(2, 1) * U.row(1)) / L(2, 2);
+    const M312 U = Linv.lazyProduct(M312((p.N * p.dinv.asDiagonal()).lazyProduct(Cx) - p.C.bottomRows<3>()));
     const M312 DCx = p.dinv.asDiagonal() * Cx;
     double* out = p.schur;
     for (int b = 0; b < 12; ++b)

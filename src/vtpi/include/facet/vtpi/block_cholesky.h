@@ -8,10 +8,28 @@
 // factorization: left-looking, column by column, stopping at the first block whose pivot is
 // not positive definite (so a failed inertia test costs less than a factorization).
 #include <Eigen/Core>
+#include <cmath>
 #include <utility>
 #include <vector>
 
 namespace facet::vtpi {
+
+/// L^-1 for the Cholesky factor L of a symmetric 3 x 3 matrix A (its lower triangle is read), in
+/// closed form. False if A is not positive definite (a pivot <= 0 or not finite).
+inline bool inverse_cholesky_factor3(const Eigen::Matrix3d& A, Eigen::Matrix3d& Linv) {
+  const double d0 = A(0, 0);
+  if (!(d0 > 0)) return false;
+  const double l00 = std::sqrt(d0), l10 = A(1, 0) / l00, l20 = A(2, 0) / l00;
+  const double d1 = A(1, 1) - l10 * l10;
+  if (!(d1 > 0)) return false;
+  const double l11 = std::sqrt(d1), l21 = (A(2, 1) - l20 * l10) / l11;
+  const double d2 = A(2, 2) - l20 * l20 - l21 * l21;
+  if (!(d2 > 0)) return false;
+  const double i00 = 1 / l00, i11 = 1 / l11, i22 = 1 / std::sqrt(d2);
+  const double i10 = -l10 * i00 * i11, i21 = -l21 * i11 * i22, i20 = -(l20 * i00 + l21 * i10) * i22;
+  Linv << i00, 0, 0, i10, i11, 0, i20, i21, i22;
+  return true;
+}
 
 class BlockCholesky3 {
  public:
