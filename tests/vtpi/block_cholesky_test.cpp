@@ -105,3 +105,26 @@ TEST(BlockCholesky, RejectsBlocksOutsideThePattern) {
   EXPECT_NO_THROW(chol.slot(1, 1));
   EXPECT_THROW(chol.slot(0, 3), facet::SolverError);
 }
+
+TEST(BlockCholesky, ClosedFormFactorOfThreeByThree) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 20; ++k) {
+    Eigen::Matrix3d B;
+    for (int i = 0; i < 9; ++i) B(i / 3, i % 3) = u(rng);
+    const Eigen::Matrix3d A = B * B.transpose() + 1e-3 * Eigen::Matrix3d::Identity();
+    Eigen::Matrix3d Linv;
+    ASSERT_TRUE(facet::vtpi::inverse_cholesky_factor3(A, Linv));
+    const Eigen::Matrix3d L = A.llt().matrixL();
+    EXPECT_LT((Linv * L - Eigen::Matrix3d::Identity()).norm(), 1e-9);
+    EXPECT_LT((Linv.transpose() * Linv * A - Eigen::Matrix3d::Identity()).norm(), 1e-8);
+    // Not positive definite: a negative or a zero eigenvalue.
+    const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(A).eigenvalues()[0];
+    EXPECT_FALSE(facet::vtpi::inverse_cholesky_factor3(A - (lmin + 1e-6) * Eigen::Matrix3d::Identity(), Linv));
+  }
+  Eigen::Matrix3d Linv;
+  EXPECT_FALSE(facet::vtpi::inverse_cholesky_factor3(Eigen::Matrix3d::Zero(), Linv));
+  Eigen::Matrix3d nan = Eigen::Matrix3d::Identity();
+  nan(1, 1) = std::nan("");
+  EXPECT_FALSE(facet::vtpi::inverse_cholesky_factor3(nan, Linv));
+}
