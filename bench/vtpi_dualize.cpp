@@ -72,6 +72,8 @@ void run_one(const std::string& name, const PolyMesh& mesh, const std::string& c
               vtpi::worst_planarity(r.after), r.self_intersecting_pairs,
               r.success ? "ok" : r.status.c_str());
   std::fflush(stdout);
+  if (!r.solve.method_note.empty())  // why the requested solver handed over (on stderr)
+    std::fprintf(stderr, "  %s, %s: %s\n", name.c_str(), config.c_str(), r.solve.method_note.c_str());
 }
 
 void run(const std::string& name, const PolyMesh& mesh, const std::string& config) {

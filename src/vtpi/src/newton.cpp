@@ -113,9 +113,9 @@ constexpr int kAutoNewtonIterations = 500;
 
 /// SolverMethod::Sqp: no fixed cap, but a hand-over to Ipopt once the SQP stalls: the lowest
 /// energy among nearly feasible iterates (violation <= kStallFeasible) has not fallen by
-/// kStallDecrease for kSqpStallWindow iterations. The 12k-triangle decocube dual needs more
-/// than 500 iterations at steady progress (0.35674 -> 0.35230 from iteration 247 to 497),
-/// where Ipopt from the start took 509 iterations and 500 s.
+/// kStallDecrease for kSqpStallWindow iterations. A 12k-triangle decocube dual needs more than
+/// 500 iterations at steady progress (0.35674 -> 0.35230 from iteration 247 to 497; solved
+/// after 678 in 82 s), where Ipopt from the start takes about 500 iterations and 500 s.
 constexpr int kSqpStallWindow = 250;
 constexpr double kStallDecrease = 1e-3, kStallFeasible = 1e-3;
 

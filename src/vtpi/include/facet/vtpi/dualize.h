@@ -61,8 +61,8 @@ struct DualizeOptions {
   /// Count self-intersecting face pairs of the output (CGAL, exact predicates).
   bool count_self_intersections = true;
   /// The SQP with the condensed KKT solver by default (Ipopt where it does not apply, e.g. with
-  /// E_fair, or if it fails): 2-7x faster than Ipopt on the duals of triangle meshes (docs/vtpi.md,
-  /// session 8). Not the points-only Newton path (facet/vtpi/newton.h): on duals it is slower
+  /// E_fair, or if it fails or stalls): 6-15x faster than Ipopt on the duals of triangle meshes
+  /// (docs/vtpi.md, session 9). Not the points-only Newton path (facet/vtpi/newton.h): on duals it is slower
   /// (measured: torus.obj 1181 iterations) and meets rank-deficient coplanarity Jacobians where
   /// dual faces degenerate.
   SolverOptions solver = [] {
