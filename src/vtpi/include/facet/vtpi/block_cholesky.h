@@ -49,7 +49,8 @@ class BlockCholesky3 {
   Slot slot(int p, int q) const;
 
   /// The block storage: A goes in before factorize() (every slot, fill slots zero: clear()),
-  /// L comes out. A diagonal block must be given as the full symmetric 3 x 3 block.
+  /// L's off-diagonal blocks come out (its diagonal blocks are kept inverted, internally). A
+  /// diagonal block must be given as the full symmetric 3 x 3 block.
   Eigen::Matrix3d* values() { return values_.data(); }
   void clear();
 
@@ -67,7 +68,7 @@ class BlockCholesky3 {
   int n_ = 0;
   std::vector<int> perm_;                 ///< new index of block p
   std::vector<int> col_ptr_, row_;        ///< pattern of L by columns, the diagonal first
-  std::vector<int> rows_ptr_;             ///< per column j: [rows_ptr_[j], rows_ptr_[j+1]) in rows_
+  std::vector<int> rows_ptr_;             ///< per row j: [rows_ptr_[j], rows_ptr_[j+1]) in rows_
   std::vector<std::pair<int, int>> rows_; ///< (column k < j, position of L_jk) for each row j
   std::vector<Eigen::Matrix3d> values_;
   std::vector<Eigen::Matrix3d> diag_inv_; ///< L_jj^-1
