@@ -127,8 +127,8 @@ struct SolverOptions {
   /// matrix (the same steps up to rounding, slower; for comparisons and tests).
   bool condense_kkt = true;
   /// Newton/SQP: stop ("stalled") when for `stall_window` iterations of the SQP phase no nearly
-  /// feasible iterate (violation <= 1e-3) lowered the best energy by 0.1 % (0: never).
-  /// SolverMethod::Sqp sets it (250) in place of a fixed iteration cap before Ipopt takes over.
+  /// feasible iterate (violation <= 1e-3) lowered the best energy by 0.1 % (0: never; but
+  /// SolverMethod::Sqp, which then hands over to Ipopt, uses 250 where this is 0).
   int stall_window = 0;
   /// Drop the constraints' curvature from the Lagrangian Hessian (a Gauss-Newton-like SQP
   /// step: slower locally, but no inertia corrections far from the solution). Used for a first
