@@ -108,15 +108,14 @@ constexpr double kMaxRegularization = 1e3;
 
 /// Full steps tried with growing regularization before backtracking.
 constexpr int kRegularizedRetries = 4;
-/// Iteration cap of the Newton attempt in SolverMethod::Auto before Ipopt takes over.
-constexpr int kAutoNewtonIterations = 500;
 
-/// SolverMethod::Sqp: no fixed cap, but a hand-over to Ipopt once the SQP stalls: the lowest
+/// SolverMethod::Sqp and Auto: no fixed cap on the attempt before Ipopt takes over (session 8:
+/// 500 iterations), but a hand-over once the SQP stalls: the lowest
 /// energy among nearly feasible iterates (violation <= kStallFeasible) has not fallen by
-/// kStallDecrease for kSqpStallWindow iterations. A 12k-triangle decocube dual needs more than
+/// kStallDecrease for kStallWindow iterations. A 12k-triangle decocube dual needs more than
 /// 500 iterations at steady progress (0.35674 -> 0.35230 from iteration 247 to 497; solved
 /// after 678 in 82 s), where Ipopt from the start takes about 500 iterations and 500 s.
-constexpr int kSqpStallWindow = 250;
+constexpr int kStallWindow = 250;
 constexpr double kStallDecrease = 1e-3, kStallFeasible = 1e-3;
 
 /// Ipopt's acceptable-level termination defaults.
@@ -1436,7 +1435,7 @@ SolveResult solve(const Problem& problem, const SolverOptions& options, Progress
   if (options.method == SolverMethod::Sqp) {
     // Stopped where it stalls, so that a wandering SQP leaves time for Ipopt.
     SolverOptions watched = options;
-    if (watched.stall_window == 0) watched.stall_window = kSqpStallWindow;
+    if (watched.stall_window == 0) watched.stall_window = kStallWindow;
     SolveResult sqp = solve_newton(problem, watched, progress);
     const bool out_of_time = options.time_limit > 0 && sqp.seconds_total >= options.time_limit;
     if (sqp.success || out_of_time) return sqp;
@@ -1450,10 +1449,9 @@ SolveResult solve(const Problem& problem, const SolverOptions& options, Progress
   const auto reduced = eliminate_planes(problem, why);
   SolveResult newton;
   if (reduced) {
-    SolverOptions capped = options;
-    if (options.method == SolverMethod::Auto)
-      capped.max_iterations = std::min(options.max_iterations, kAutoNewtonIterations);
-    newton = solve_newton(reduced->problem, capped, progress);
+    SolverOptions watched = options;  // Auto: stopped where it stalls, as the sqp path
+    if (options.method == SolverMethod::Auto && watched.stall_window == 0) watched.stall_window = kStallWindow;
+    newton = solve_newton(reduced->problem, watched, progress);
     newton.x = restore_planes(problem, *reduced, newton.x);
     newton.max_violation = problem.max_violation(newton.x.data());
     newton.term_values.clear();

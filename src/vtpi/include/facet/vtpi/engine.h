@@ -128,7 +128,7 @@ struct SolverOptions {
   bool condense_kkt = true;
   /// Newton/SQP: stop ("stalled") when for `stall_window` iterations of the SQP phase no nearly
   /// feasible iterate (violation <= 1e-3) lowered the best energy by 0.1 % (0: never; but
-  /// SolverMethod::Sqp, which then hands over to Ipopt, uses 250 where this is 0).
+  /// SolverMethod::Sqp and Auto, which then hand over to Ipopt, use 250 where this is 0).
   int stall_window = 0;
   /// Drop the constraints' curvature from the Lagrangian Hessian (a Gauss-Newton-like SQP
   /// step: slower locally, but no inertia corrections far from the solution). Used for a first
