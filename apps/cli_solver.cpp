@@ -15,6 +15,12 @@ void SolverCli::add(CLI::App& sub, SolverCliSpec spec_) {
                    "(duals of triangle meshes), Ipopt if it fails or does not apply; "
                    "ipopt: Ipopt on the full VTPI problem (the reference)")
         ->capture_default_str()->check(CLI::IsMember({"auto", "newton", "sqp", "ipopt"}));
+  if (spec.method)
+    sub.add_option("--kkt", kkt,
+                   "Newton/SQP: factorization of the KKT systems not condensed. auto, mumps: MUMPS on "
+                   "the whole matrix; cholesky: the supernodal Cholesky of the primal Schur complement "
+                   "(CHOLMOD), for comparisons")
+        ->capture_default_str()->check(CLI::IsMember({"auto", "mumps", "cholesky"}));
   if (spec.trace) sub.add_flag("--trace", trace, "Print the solver's iterations on stderr");
   sub.add_option("--tol", solver.tolerance, spec.tol_help)->capture_default_str()->check(CLI::PositiveNumber);
   sub.add_option("--constraint-tol", solver.constraint_tolerance,
@@ -40,6 +46,10 @@ void SolverCli::finish() {
                     : method == "sqp"   ? vtpi::SolverMethod::Sqp
                     : method == "ipopt" ? vtpi::SolverMethod::Ipopt
                                         : vtpi::SolverMethod::Auto;
+  if (spec.method)
+    solver.kkt_factorization = kkt == "mumps"      ? vtpi::KktFactorization::Mumps
+                               : kkt == "cholesky" ? vtpi::KktFactorization::Cholesky
+                                                   : vtpi::KktFactorization::Auto;
   if (trace) solver.print_level = 5;
   for (const auto& s : ipopt) {
     const auto eq = s.find('=');
@@ -50,7 +60,7 @@ void SolverCli::finish() {
 
 json SolverCli::to_json() const {
   json j;
-  if (spec.method) j["method"] = method;
+  if (spec.method) j["method"] = method, j["kkt"] = kkt;
   j["tolerance"] = solver.tolerance;
   j["constraint_tolerance"] = solver.constraint_tolerance;
   j["max_iterations"] = solver.max_iterations;

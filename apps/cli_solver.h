@@ -34,6 +34,7 @@ struct SolverCli {
   vtpi::SolverOptions solver;
   std::vector<std::string> ipopt;  ///< --ipopt NAME=VALUE as given
   std::string method = "auto";     ///< --solver (set before add() to change the default)
+  std::string kkt = "auto";        ///< --kkt auto|mumps|cholesky (with --solver)
   bool keep_partial = false, trace = false;
   SolverCliSpec spec;
 

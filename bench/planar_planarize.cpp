@@ -9,7 +9,8 @@
 //                                               (facet generate quad-grid --resolution N;
 //                                               N = 320: 102400 quads)
 // Options after the mode: --warm-start N (default: the library's), --time-limit S,
-// --solver auto|newton|ipopt (default auto: Newton on the points-only form, Ipopt on failure).
+// --solver auto|newton|ipopt (default auto: Newton on the points-only form, Ipopt on failure),
+// --kkt auto|mumps|cholesky (the Newton path's KKT factorization; default auto: MUMPS).
 // Prints one Markdown row per run; figures go into the issue note with the machine.
 #include <sys/resource.h>
 
@@ -34,6 +35,7 @@ namespace {
 int g_warm = -1;
 double g_time_limit = 0;
 vtpi::SolverMethod g_method = vtpi::SolverMethod::Auto;
+vtpi::KktFactorization g_kkt = vtpi::KktFactorization::Auto;
 
 void header() {
   std::printf("| mesh | faces | preset | normals | warm start | iterations | t_opt (s) | t_fcn (s) | "
@@ -58,6 +60,7 @@ void run(const std::string& name, const PolyMesh& mesh, const std::string& prese
   if (g_warm >= 0) o.warm_start_sweeps = g_warm;
   o.solver.time_limit = g_time_limit;
   o.solver.method = g_method;
+  o.solver.kkt_factorization = g_kkt;
   Stopwatch clock;
   const double cpu0 = cpu_seconds();
   const auto r = planar::planarize(mesh, o, Progress::none());
@@ -87,6 +90,11 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--solver") && i + 1 < argc) {
       const std::string m = argv[++i];
       g_method = m == "ipopt" ? vtpi::SolverMethod::Ipopt : m == "newton" ? vtpi::SolverMethod::Newton : vtpi::SolverMethod::Auto;
+    }
+    else if (!std::strcmp(argv[i], "--kkt") && i + 1 < argc) {
+      const std::string k = argv[++i];
+      g_kkt = k == "mumps" ? vtpi::KktFactorization::Mumps : k == "cholesky" ? vtpi::KktFactorization::Cholesky
+                                                                               : vtpi::KktFactorization::Auto;
     }
     else pos.push_back(argv[i]);
   }

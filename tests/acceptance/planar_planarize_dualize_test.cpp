@@ -2,7 +2,8 @@
 // every quad and quad-dominant mesh is planarized, every closed triangle mesh of up to 5000
 // faces is dualized; each result is read back from its file and checked with the metrics
 // module: planar to 1e-8, same connectivity (planarize) or one face per input vertex with the
-// Euler characteristic kept (dualize), and within the stated surface distance of its input.
+// Euler characteristic kept (dualize), and within the stated surface distance of its input;
+// planarize by the Newton path alone (no hand-over to Ipopt).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -84,6 +85,8 @@ TEST_P(PlanarizeData, PlanarAndClose) {
   EXPECT_LT(d.hausdorff, kPlanarizeHausdorff);
   EXPECT_LT(d.rms, kPlanarizeRms);
   const auto rep = read_json(dir / "r.json");
+  // The fast path (Newton on the points-only form) alone, without a hand-over to Ipopt.
+  EXPECT_EQ(rep["solver"]["method"], "newton") << rep["solver"].dump();
   RecordProperty("iterations", rep["solver"]["iterations"].get<int>());
   RecordProperty("seconds", std::to_string(rep["total_seconds"].get<double>()));
 }

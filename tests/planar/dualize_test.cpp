@@ -58,7 +58,9 @@ TEST(Dualize, IcosphereTorusDoubleTorus) {
   EXPECT_EQ(rt.self_intersecting_pairs, recount.face_pairs);
   EXPECT_EQ(rt.non_simple_faces, recount.non_simple_faces);
   EXPECT_LE(rt.self_intersecting_pairs + rt.non_simple_faces, rt.pairs_before + rt.non_simple_before);
-  if (rt.pairs_before + rt.non_simple_before > 0) EXPECT_FALSE(rt.repair.empty());
+  if (rt.pairs_before + rt.non_simple_before > 0) {
+    EXPECT_FALSE(rt.repair.empty());
+  }
   const PolyMesh dt = generate::double_torus();
   expect_planar_dual(dt, planar::dualize(dt, o, Progress::none()), "double torus");
 }

@@ -20,6 +20,7 @@
 #include "condensed_kkt.h"
 #include "facet/core/progress.h"
 #include "facet/core/report.h"
+#include "facet/vtpi/detail/augmented_cholesky.h"
 #include "facet/vtpi/engine.h"
 #include "kkt_mumps.h"
 
@@ -47,15 +48,42 @@ constexpr int kRestorations = 5;
 constexpr int kHomotopyRetries = 12;
 
 /// The KKT solver of one solve: static condensation where the grouping applies (CondensedLdlt),
-/// else MUMPS on the whole matrix.
+/// else the primal Schur complement by a supernodal Cholesky (AugmentedCholesky) or MUMPS on the
+/// whole matrix (SolverOptions::kkt_factorization).
 struct KktSolver {
+  enum class Kind { Mumps, Condensed, Cholesky };
+  Kind kind = Kind::Mumps;
   MumpsLdlt full;
   CondensedLdlt condensed;
-  bool use_condensed = false;
-  bool factorize(const double* K) { return use_condensed ? condensed.factorize(K) : full.factorize(K); }
-  int negative_pivots() const { return use_condensed ? condensed.negative_pivots() : full.negative_pivots(); }
-  int null_pivots() const { return use_condensed ? condensed.null_pivots() : full.null_pivots(); }
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) { return use_condensed ? condensed.solve(b) : full.solve(b); }
+  AugmentedCholesky cholesky;
+  bool factorize(const double* K) {
+    switch (kind) {
+      case Kind::Condensed: return condensed.factorize(K);
+      case Kind::Cholesky: return cholesky.factorize(K);
+      default: return full.factorize(K);
+    }
+  }
+  int negative_pivots() const {
+    switch (kind) {
+      case Kind::Condensed: return condensed.negative_pivots();
+      case Kind::Cholesky: return cholesky.negative_pivots();
+      default: return full.negative_pivots();
+    }
+  }
+  int null_pivots() const {
+    switch (kind) {
+      case Kind::Condensed: return condensed.null_pivots();
+      case Kind::Cholesky: return cholesky.null_pivots();
+      default: return full.null_pivots();
+    }
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) {
+    switch (kind) {
+      case Kind::Condensed: return condensed.solve(b);
+      case Kind::Cholesky: return cholesky.solve(b);
+      default: return full.solve(b);
+    }
+  }
 };
 
 /// Where one constraint block's rows, Jacobian and Hessian entries start.

@@ -107,6 +107,9 @@ enum class SolverMethod {
   Ipopt,   ///< Ipopt on the full problem: the reference path
 };
 
+/// The factorization of the Newton/SQP path's KKT systems (SolverOptions::kkt_factorization).
+enum class KktFactorization { Auto, Mumps, Cholesky };
+
 struct SolverOptions {
   SolverMethod method = SolverMethod::Auto;
   /// Ipopt's overall (scaled) NLP tolerance; Newton: the dual residual relative to
@@ -126,6 +129,11 @@ struct SolverOptions {
   /// (CondensedLdlt, src/vtpi/src/condensed_kkt.h) where the structure allows; false: MUMPS on the whole KKT
   /// matrix (the same steps up to rounding, slower; for comparisons and tests).
   bool condense_kkt = true;
+  /// Newton/SQP: how a KKT system that is not condensed is factorized. Auto and Mumps: MUMPS on
+  /// the whole matrix; Cholesky: the supernodal Cholesky of the primal Schur complement
+  /// W + J^T D^-1 J (CHOLMOD; facet/vtpi/detail/augmented_cholesky.h), for comparisons
+  /// (docs/vtpi.md: no faster than MUMPS on planarization at 3k-22k faces).
+  KktFactorization kkt_factorization = KktFactorization::Auto;
   /// Newton/SQP: stop ("stalled") when for `stall_window` iterations of the SQP phase no nearly
   /// feasible iterate (violation <= 1e-3) lowered the best energy by 0.1 % (0: never). Auto and
   /// Sqp then hand over to Ipopt. No fixed iteration cap before the hand-over: a 12k-triangle

@@ -1,0 +1,171 @@
+// AugmentedCholesky (facet/vtpi/detail/augmented_cholesky.h): the primal Schur complement M = W + J^T D^-1 J of the
+// regularized KKT matrix, factorized by CHOLMOD's supernodal Cholesky (symbolic analysis once),
+// and the exact system met by iterative refinement.
+#include "facet/vtpi/detail/augmented_cholesky.h"
+
+#include <Eigen/CholmodSupport>
+#include <algorithm>
+#include <cmath>
+
+namespace facet::vtpi::detail {
+
+namespace {
+
+/// D's floor relative to |J_r|^2 / (mean diagonal of W): small enough that the
+/// refinement contracts by about this factor per step, large enough that M stays well
+/// conditioned (its condition number grows like 1 / kRelativeShift).
+constexpr double kRelativeShift = 1e-7;
+
+/// Refinement steps at most, and the relative residual at which it stops.
+constexpr int kMaxRefinements = 10;
+constexpr double kRefinementTolerance = 1e-15;
+
+}  // namespace
+
+struct AugmentedCholesky::Cholmod {
+  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> llt;
+  Cholmod() { llt.cholmod().print = 0; }  // "not positive definite" is an answer, not a warning
+};
+
+AugmentedCholesky::AugmentedCholesky() : chol_(std::make_unique<Cholmod>()) {}
+AugmentedCholesky::~AugmentedCholesky() = default;
+
+bool AugmentedCholesky::analyze(const SpMat& K, int n) {
+  n_ = n, m_ = static_cast<int>(K.rows()) - n;
+  lowerK_ = K;
+  // J's entries per row, W's entries, the rows' diagonals.
+  std::vector<std::vector<std::pair<int, int>>> rows(m_);  // per row: (column, K slot)
+  std::vector<std::pair<int, int>> w_entries;              // (K slot, flat (r, c) of W)
+  std::vector<Eigen::Triplet<double>> pattern;
+  row_diag_.assign(m_, -1);
+  for (int c = 0; c < K.outerSize(); ++c) {
+    for (int k = K.outerIndexPtr()[c]; k < K.outerIndexPtr()[c + 1]; ++k) {
+      const int r = K.innerIndexPtr()[k];
+      if (c < n_ && r < n_) {
+        pattern.emplace_back(r, c, 0.0);
+        w_slots_.push_back({k, -1});
+      } else if (c < n_) {
+        rows[r - n_].push_back({c, k});
+      } else if (r == c) {
+        row_diag_[r - n_] = k;
+      } else {
+        return false;  // two rows coupled: no primal Schur complement of this shape
+      }
+    }
+  }
+  row_begin_.assign(1, 0);
+  pair_begin_.assign(1, 0);
+  j_slot_.clear(), j_col_.clear();
+  for (auto& row : rows) {
+    std::sort(row.begin(), row.end());
+    for (std::size_t a = 0; a < row.size(); ++a) {
+      j_col_.push_back(row[a].first), j_slot_.push_back(row[a].second);
+      for (std::size_t b = 0; b <= a; ++b) pattern.emplace_back(row[a].first, row[b].first, 0.0);
+    }
+    row_begin_.push_back(static_cast<int>(j_slot_.size()));
+    pair_begin_.push_back(pair_begin_.back() + static_cast<int>(row.size() * (row.size() + 1) / 2));
+  }
+  for (int k = 0; k < n_; ++k) pattern.emplace_back(k, k, 0.0);
+  M_.resize(n_, n_);
+  M_.setFromTriplets(pattern.begin(), pattern.end());
+  M_.makeCompressed();
+  auto slot = [&](int r, int c) {
+    if (r < c) std::swap(r, c);
+    const int* begin = M_.innerIndexPtr() + M_.outerIndexPtr()[c];
+    const int* end = M_.innerIndexPtr() + M_.outerIndexPtr()[c + 1];
+    return static_cast<int>(std::lower_bound(begin, end, r) - M_.innerIndexPtr());
+  };
+  std::size_t w = 0;
+  for (int c = 0; c < n_; ++c)
+    for (int k = K.outerIndexPtr()[c]; k < K.outerIndexPtr()[c + 1]; ++k)
+      if (K.innerIndexPtr()[k] < n_) w_slots_[w++].second = slot(K.innerIndexPtr()[k], c);
+  pair_slot_.clear();
+  pair_slot_.reserve(pair_begin_.back());
+  for (int r = 0; r < m_; ++r)
+    for (int a = row_begin_[r]; a < row_begin_[r + 1]; ++a)
+      for (int b = row_begin_[r]; b <= a; ++b) pair_slot_.push_back(slot(j_col_[a], j_col_[b]));
+  chol_->llt.analyzePattern(M_);
+  shift_.assign(m_, 0.0);
+  return chol_->llt.info() == Eigen::Success;
+}
+
+bool AugmentedCholesky::factorize(const double* K) {
+  values_.assign(K, K + lowerK_.nonZeros());
+  double* M = M_.valuePtr();
+  std::fill(M, M + M_.nonZeros(), 0.0);
+  for (const auto& [k, s] : w_slots_) M[s] += K[k];
+  // D's floor per row from its own norm and W's mean diagonal, so that every row's part of the
+  // refinement contracts alike however the rows are scaled.
+  double w_scale = 0;
+  for (int c = 0; c < n_; ++c) w_scale += std::abs(K[lowerK_.outerIndexPtr()[c]]);  // diagonal first
+  w_scale = std::max(w_scale / std::max(n_, 1), 1e-300);
+  for (int r = 0; r < m_; ++r) {
+    double row_norm2 = 0;
+    for (int a = row_begin_[r]; a < row_begin_[r + 1]; ++a) row_norm2 += K[j_slot_[a]] * K[j_slot_[a]];
+    shift_[r] = std::max(-K[row_diag_[r]], kRelativeShift * row_norm2 / w_scale);
+    const double inv = shift_[r] > 0 ? 1 / shift_[r] : 0;
+    int p = pair_begin_[r];
+    for (int a = row_begin_[r]; a < row_begin_[r + 1]; ++a) {
+      const double ja = K[j_slot_[a]] * inv;
+      for (int b = row_begin_[r]; b <= a; ++b) M[pair_slot_[p++]] += ja * K[j_slot_[b]];
+    }
+  }
+  chol_->llt.factorize(M_);
+  positive_definite_ = chol_->llt.info() == Eigen::Success;
+  return true;
+}
+
+void AugmentedCholesky::residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x,
+                                 Eigen::VectorXd& r) const {
+  r = b;
+  const int* outer = lowerK_.outerIndexPtr();
+  const int* inner = lowerK_.innerIndexPtr();
+  for (int c = 0; c < lowerK_.outerSize(); ++c)
+    for (int k = outer[c]; k < outer[c + 1]; ++k) {
+      const int i = inner[k];
+      r[i] -= values_[k] * x[c];
+      if (i != c) r[c] -= values_[k] * x[i];
+    }
+}
+
+void AugmentedCholesky::solve_perturbed(const Eigen::VectorXd& b, Eigen::VectorXd& z) {
+  // [W, J^T; J, -D] [x; y] = [a; c]:  M x = a + J^T D^-1 c,  y = D^-1 (J x - c).
+  Eigen::VectorXd rhs = b.head(n_);
+  for (int r = 0; r < m_; ++r) {
+    const double t = b[n_ + r] / shift_[r];
+    for (int e = row_begin_[r]; e < row_begin_[r + 1]; ++e) rhs[j_col_[e]] += values_[j_slot_[e]] * t;
+  }
+  z.resize(n_ + m_);
+  z.head(n_) = chol_->llt.solve(rhs);
+  for (int r = 0; r < m_; ++r) {
+    double jx = 0;
+    for (int e = row_begin_[r]; e < row_begin_[r + 1]; ++e) jx += values_[j_slot_[e]] * z[j_col_[e]];
+    z[n_ + r] = (jx - b[n_ + r]) / shift_[r];
+  }
+}
+
+Eigen::VectorXd AugmentedCholesky::solve(const Eigen::VectorXd& b) {
+  Eigen::VectorXd z, dz, r;
+  solve_perturbed(b, z);
+  // Iterative refinement on the unperturbed matrix; stops when the residual no longer falls.
+  const double target = kRefinementTolerance * std::max(b.lpNorm<Eigen::Infinity>(), 1e-300);
+  residual(b, z, r);
+  double norm = r.lpNorm<Eigen::Infinity>();
+  last_refinements_ = 0;
+  while (norm > target && last_refinements_ < kMaxRefinements && std::isfinite(norm)) {
+    solve_perturbed(r, dz);
+    const Eigen::VectorXd trial = z + dz;
+    Eigen::VectorXd rt;
+    residual(b, trial, rt);
+    const double nt = rt.lpNorm<Eigen::Infinity>();
+    ++last_refinements_;
+    if (!(nt < 0.5 * norm)) {
+      if (nt < norm) z = trial;
+      break;
+    }
+    z = trial, r = rt, norm = nt;
+  }
+  return z;
+}
+
+}  // namespace facet::vtpi::detail

@@ -1,0 +1,109 @@
+// AugmentedCholesky (facet/vtpi/detail/augmented_cholesky.h) against Eigen's dense solvers on
+// random KKT matrices [W, J^T; J, -C]: the same solutions (refined to the unperturbed matrix,
+// C = 0 included) and the inertia of a minimizer decided as the dense eigenvalues decide it.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <random>
+
+#include "facet/vtpi/detail/augmented_cholesky.h"
+
+using facet::vtpi::detail::AugmentedCholesky;
+
+namespace {
+
+struct RandomKkt {
+  int n = 0, m = 0;
+  Eigen::MatrixXd K;               ///< dense, symmetric
+  Eigen::SparseMatrix<double> lower;
+};
+
+// W: a sparse symmetric matrix on a ring of n unknowns (shift on the diagonal), J: m rows of
+// 4 random unknowns each (as a coplanarity row touches a face's corners), -c on the rows' diagonal.
+RandomKkt random_kkt(int n, int m, double shift, double c, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  RandomKkt k;
+  k.n = n, k.m = m;
+  k.K = Eigen::MatrixXd::Zero(n + m, n + m);
+  for (int i = 0; i < n; ++i) {
+    k.K(i, i) = shift + u(rng);
+    const int j = (i + 1) % n;
+    const double v = 0.3 * u(rng);
+    k.K(i, j) += v, k.K(j, i) += v;
+  }
+  for (int r = 0; r < m; ++r) {
+    for (int t = 0; t < 4; ++t) {
+      const int col = static_cast<int>(rng() % n);
+      const double v = u(rng);
+      k.K(n + r, col) += v, k.K(col, n + r) += v;
+    }
+    k.K(n + r, n + r) = -c;
+  }
+  std::vector<Eigen::Triplet<double>> t;
+  for (int col = 0; col < n + m; ++col)
+    for (int row = col; row < n + m; ++row)
+      if (k.K(row, col) != 0 || row == col) t.emplace_back(row, col, k.K(row, col));
+  k.lower.resize(n + m, n + m);
+  k.lower.setFromTriplets(t.begin(), t.end());
+  k.lower.makeCompressed();
+  return k;
+}
+
+int negative_eigenvalues(const Eigen::MatrixXd& K) {
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K).eigenvalues();
+  return static_cast<int>((ev.array() < 0).count());
+}
+
+}  // namespace
+
+TEST(AugmentedCholesky, SolvesTheUnperturbedSystemByRefinement) {
+  for (double c : {0.0, 1e-9, 1e-3}) {
+    const RandomKkt k = random_kkt(60, 20, 3.0, c, 7);
+    ASSERT_EQ(negative_eigenvalues(k.K), k.m);  // W positive definite: a minimizer's inertia
+    AugmentedCholesky chol;
+    ASSERT_TRUE(chol.analyze(k.lower, k.n));
+    ASSERT_TRUE(chol.factorize(k.lower.valuePtr()));
+    EXPECT_TRUE(chol.positive_definite());
+    EXPECT_EQ(chol.negative_pivots(), k.m);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Eigen::VectorXd b(k.n + k.m);
+    for (int i = 0; i < b.size(); ++i) b[i] = u(rng);
+    const Eigen::VectorXd x = chol.solve(b);
+    const Eigen::VectorXd ref = k.K.fullPivLu().solve(b);
+    EXPECT_LT((x - ref).lpNorm<Eigen::Infinity>(), 1e-9 * ref.lpNorm<Eigen::Infinity>()) << "c = " << c;
+    EXPECT_LT((k.K * x - b).lpNorm<Eigen::Infinity>(), 1e-10) << "c = " << c;
+  }
+}
+
+TEST(AugmentedCholesky, DecidesTheInertiaAsTheEigenvaluesDo) {
+  // W indefinite with growing shifts: the inertia is a minimizer's exactly for the large ones.
+  int decided_both_ways[2] = {0, 0};
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    const double shift = -0.5 + 0.15 * (seed % 20);
+    const RandomKkt k = random_kkt(30, 10, shift, 0.0, seed);
+    const bool minimizer = negative_eigenvalues(k.K) == k.m &&
+                           (Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(k.K).eigenvalues().array().abs() > 1e-8).all();
+    AugmentedCholesky chol;
+    ASSERT_TRUE(chol.analyze(k.lower, k.n));
+    ASSERT_TRUE(chol.factorize(k.lower.valuePtr()));
+    EXPECT_EQ(chol.positive_definite(), minimizer) << "seed " << seed << " shift " << shift;
+    ++decided_both_ways[minimizer ? 1 : 0];
+  }
+  EXPECT_GT(decided_both_ways[0], 0);  // the sample covers both answers
+  EXPECT_GT(decided_both_ways[1], 0);
+}
+
+TEST(AugmentedCholesky, RefusesRowsCoupledWithEachOther) {
+  RandomKkt k = random_kkt(10, 3, 3.0, 0.0, 1);
+  k.K(11, 10) = k.K(10, 11) = 0.5;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int col = 0; col < 13; ++col)
+    for (int row = col; row < 13; ++row)
+      if (k.K(row, col) != 0 || row == col) t.emplace_back(row, col, k.K(row, col));
+  k.lower.setFromTriplets(t.begin(), t.end());
+  AugmentedCholesky chol;
+  EXPECT_FALSE(chol.analyze(k.lower, k.n));
+}
