@@ -3,16 +3,14 @@
 #include <atomic>
 #include <csignal>
 #include <iostream>
-#include <map>
 #include <sstream>
 
 #include "cli.h"
 #include "facet/core/errors.h"
 #include "facet/core/io.h"
 #include "facet/zome/io.h"
-#include "facet/zome/system.h"
-#include "facet/zome_panel/check.h"
 #include "facet/zome_panel/panel.h"
+#include "facet/zome_panel/report.h"
 
 namespace facet::cli {
 namespace {
@@ -32,32 +30,13 @@ struct PanelCmdOptions {
   CommonOptions common;
 };
 
-zome::GVec plane_normal_in_zome_frame(int type) {
-  for (const auto& pl : zome::zome_system().planes())
-    if (pl.type == type) return pl.normal;
-  throw InputError("zome panel: no plane of type " + std::to_string(type));
-}
-
 void run_panel(PanelCmdOptions& o) {
   run("zome panel", o.common, [&](json& report) {
     for (const auto& out : o.outputs) zome::model_format_from_path(out);  // fail early
     PanelOptions p = o.panel;
     p.b1 = o.b1;
     p.target_faces = o.faces;
-    if (o.mode == "symmetry") {
-      p.mode = Mode::Symmetry;
-      if (o.plane.size() != 6) throw InputError("zome panel: symmetry mode needs --plane x,y,z,nx,ny,nz");
-      p.plane_point = {o.plane[0], o.plane[1], o.plane[2]};
-      p.plane_normal = {o.plane[3], o.plane[4], o.plane[5]};
-      p.plane_type = o.plane_type;
-    } else if (o.mode != "free") {
-      throw InputError("zome panel: --mode must be free or symmetry");
-    }
-    if (!o.start.empty()) {
-      if (o.start.size() != 3) throw InputError("zome panel: --start needs x,y,z");
-      p.has_start = true;
-      p.start = {o.start[0], o.start[1], o.start[2]};
-    }
+    set_mode(p, o.mode, o.plane, o.plane_type, o.start);
     p.threads = o.common.threads;
     SigintGuard sigint;
     p.stop = &SigintGuard::flag();
@@ -65,49 +44,19 @@ void run_panel(PanelCmdOptions& o) {
     require_disk(mesh, o.input);  // names the file
     Progress progress = stderr_progress("zome panel", o.common);
     const PanelResult r = panel_surface(mesh, p, progress);
+    // One source with the Python API (zome_panel/report.h); the CLI adds the file names.
+    report.update(report_json(r, p));
     report["input"] = o.input;
-    report["options"] = {{"b1", p.b1 > 0 ? json(p.b1) : json(nullptr)},
-                         {"faces", o.faces},
-                         {"b1_used", r.model.transform.scale * zome::kPhi},
-                         {"mode", o.mode},
-                         {"plane_type", p.mode == Mode::Symmetry ? json(p.plane_type) : json(nullptr)},
-                         {"alpha", p.alpha},
-                         {"max_depth", p.max_depth},
-                         {"branching", p.branching},
-                         {"fill_budget", p.fill_budget},
-                         {"time_limit", p.time_limit}};
-    report["result"] = r.to_json();
-    report["mode_table_10_1"] = std::string(p.has_start ? "U/" : "A/") +
-                                (p.mode == Mode::Free ? std::string("F") : "S" + std::to_string(p.plane_type));
-    // Panels by type (stable codes T01..T29, Q001..Q118).
-    std::map<std::string, int> by_type;
-    const auto types = zome::zome_system().panel_types();
-    for (int t : r.face_panel_type) by_type[t >= 0 ? types[t].code : "none"] += 1;
-    report["panels_by_type"] = by_type;
-    // Independent check; also `facet zome check`'s exact model check.
-    json verification;
     if (!o.skip_check) {
-      const PanelingCheck c = check_paneling(r.model);
-      verification["paneling"] = c.to_json();
-      zome::ZomeModel copy = r.model;
-      const zome::CheckResult mc = zome::check_model(copy);
-      verification["zome_check"] = {{"valid", mc.valid}, {"issues", mc.issues.size()}};
-      if (p.mode == Mode::Symmetry) {
-        const bool sym = is_mirror_symmetric(r.model, plane_normal_in_zome_frame(p.plane_type));
-        verification["mirror_symmetric"] = sym;
-        if (!sym) throw SolverError("zome panel: the result is not exactly mirror-symmetric");
-      }
-      report["verification"] = verification;
-      if (!c.valid || !mc.valid)
-        throw SolverError("zome panel: the paneling failed the independent check" +
-                          (c.issues.empty() ? std::string() : " (" + c.issues.front() + ")"));
+      const PanelVerification v = verify_paneling(r, p);
+      report["verification"] = v.report;
+      if (!v.failure.empty()) throw SolverError(v.failure);
     }
     for (const auto& out : o.outputs) {
       const auto extra = zome::write_model(out, r.model);
       record_output(report, out);
       for (const auto& e : extra) record_output(report, e);
     }
-    report["status"] = r.status;
     const auto& s = r.stats;
     std::ostringstream line;
     line << o.input << ": " << s.faces << " panels (" << s.quads << " quads, " << s.triangles

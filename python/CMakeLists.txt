@@ -34,3 +34,11 @@ if(FACET_BUILD_TESTS)
   set_tests_properties(python_tests PROPERTIES LABELS unit
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;FACET_CLI=$<TARGET_FILE:facet>;FACET_DATA_DIR=${PROJECT_SOURCE_DIR}/../shared/data")
 endif()
+if(FACET_BUILD_TESTS)
+  # pip install --no-build-isolation of the tree into a fresh venv, offline, reusing this build
+  # folder (setup.py's FACET_BUILD_DIR), then `import facet` from outside the tree.
+  add_test(NAME python_install
+           COMMAND ${CMAKE_COMMAND} -E env FACET_BUILD_DIR=${PROJECT_BINARY_DIR}
+                   bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_check.sh ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_install PROPERTIES LABELS unit TIMEOUT 300)
+endif()

@@ -9,7 +9,7 @@ numpy in, numpy out, over the same C++ libraries as the `facet` command line:
     facet.write("planar.obj", planar)
 
 Functions: read, write, generate, planarize, dualize, vsa, spaceframe, pointfold, and the
-submodule facet.zome (read, write, check, bom). Keyword arguments mirror the CLI options and
+submodule facet.zome (read, write, check, bom, approx, panel). Keyword arguments mirror the CLI options and
 their defaults; each returns the result and a report dict. Errors are exceptions derived from
 facet.FacetError: InputError (and its TopologyError), IoError, SolverError, with the CLI's
 message. Long calls release the GIL; `progress=lambda stage, fraction: ...` is called from the

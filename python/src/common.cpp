@@ -144,4 +144,56 @@ void ProgressBridge::raise_pending() {
   }
 }
 
+Progress StopBridge::progress() {
+  return Progress([this](const std::string& stage, double fraction, const std::string&) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (updates_.empty() || updates_.back().first != stage) {
+        updates_.emplace_back(stage, fraction);
+      } else {
+        updates_.back().second = fraction;
+      }
+    }
+    // Never throw through an OpenMP region (even a one-thread one): only at level 0.
+    if (stop.load() && omp_get_level() == 0) throw Interrupted();
+  });
+}
+
+void StopBridge::poll() {
+  std::vector<std::pair<std::string, double>> updates;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    updates.swap(updates_);
+  }
+  if (stop.load()) return;
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() != 0) {
+    // Keep what the signal handler raised (KeyboardInterrupt for Ctrl-C) for raise_pending().
+    py::error_already_set e;
+    failed_ = true;
+    error_type_ = e.type();
+    error_value_ = e.value();
+    error_trace_ = e.trace();
+    stop = true;
+    return;
+  }
+  if (callback_.is_none()) return;
+  try {
+    for (const auto& [stage, fraction] : updates) callback_(stage, fraction);
+  } catch (py::error_already_set& e) {
+    failed_ = true;
+    error_type_ = e.type();
+    error_value_ = e.value();
+    error_trace_ = e.trace();
+    stop = true;
+  }
+}
+
+void StopBridge::raise_pending() {
+  if (failed_) {
+    PyErr_Restore(error_type_.release().ptr(), error_value_.release().ptr(), error_trace_.release().ptr());
+    throw py::error_already_set();
+  }
+}
+
 }  // namespace facet::python

@@ -6,9 +6,14 @@
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <chrono>
+#include <future>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "facet/core/mesh.h"
 #include "facet/core/progress.h"
@@ -78,6 +83,62 @@ auto with_progress(const py::object& callback, Body&& body) {
     } catch (...) {
       error = std::current_exception();
     }
+  }
+  bridge.raise_pending();
+  if (error) std::rethrow_exception(error);
+  return std::move(*result);
+}
+
+/// For the calls with a stop flag of their own (zome approx, zome panel), whose progress comes
+/// from inside parallel regions: runs `body(progress, stop)` on a worker thread while the
+/// calling thread (GIL released) wakes every 0.1 s to check for Ctrl-C and to call
+/// `callback(stage, fraction)` with every new stage and the latest fraction. Ctrl-C, or an
+/// exception raised by the callback, sets `stop` (the algorithm ends at its next check; the
+/// worker's progress also throws Interrupted outside parallel regions), and that exception or
+/// KeyboardInterrupt is raised here once the worker has finished.
+template <class Body>
+auto with_stop(const py::object& callback, Body&& body);
+
+class StopBridge {
+ public:
+  explicit StopBridge(py::object callback) : callback_(std::move(callback)) {}
+  /// Thread-safe: records the stage; throws Interrupted once stopped (outside OpenMP regions).
+  Progress progress();
+  /// On the calling thread, GIL released: checks for Ctrl-C and calls the callback.
+  void poll();
+  /// Re-raises the callback's exception or KeyboardInterrupt, if any.
+  void raise_pending();
+  std::atomic<bool> stop{false};
+
+ private:
+  py::object callback_;
+  std::mutex mutex_;
+  std::vector<std::pair<std::string, double>> updates_;  // since the last poll: each stage, latest fraction
+  py::object error_type_, error_value_, error_trace_;
+  bool failed_ = false;
+};
+
+template <class Body>
+auto with_stop(const py::object& callback, Body&& body) {
+  StopBridge bridge(callback);
+  Progress progress = bridge.progress();
+  using R = decltype(body(progress, bridge.stop));
+  std::optional<R> result;
+  std::exception_ptr error;
+  {
+    py::gil_scoped_release release;
+    std::promise<void> done;
+    std::future<void> finished = done.get_future();
+    std::thread worker([&] {
+      try {
+        result.emplace(body(progress, bridge.stop));
+      } catch (...) {
+        error = std::current_exception();
+      }
+      done.set_value();
+    });
+    while (finished.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) bridge.poll();
+    worker.join();
   }
   bridge.raise_pending();
   if (error) std::rethrow_exception(error);

@@ -127,8 +127,8 @@ def test_pointfold_dies_and_apexes():
     pf = facet.pointfold(mesh)
     assert pf.apexes.shape == (mesh.n_faces, 3)
     assert pf.die.shape == (mesh.n_faces,)
-    assert pf.die_angles.shape == (pf.report["dies"], 3)
-    assert pf.report["dies"] < mesh.n_faces
+    assert pf.die_angles.shape == (pf.report["result"]["unique_dies"], 3)
+    assert pf.report["result"]["unique_dies"] < mesh.n_faces
     # The apex angles at the apex (Eq. 7.3) of every element equal its die's, up to the cyclic order.
     V, F = mesh.V, mesh.faces
     for t in range(mesh.n_faces):
