@@ -23,14 +23,16 @@ EXT_SUFFIX = sysconfig.get_config_var("EXT_SUFFIX")
 
 
 def cached_python(build_dir):
-    """The Python3_EXECUTABLE a configured build folder uses, or None."""
+    """The interpreter a configured build folder builds for, or None (not configured)."""
     cache = build_dir / "CMakeCache.txt"
     if not cache.is_file():
         return None
+    found = {}
     for line in cache.read_text(errors="replace").splitlines():
-        if line.startswith("Python3_EXECUTABLE:"):
-            return line.split("=", 1)[1].strip()
-    return None
+        for key in ("_Python3_EXECUTABLE:", "Python3_EXECUTABLE:"):
+            if line.startswith(key):
+                found[key] = line.split("=", 1)[1].strip()
+    return found.get("_Python3_EXECUTABLE:") or found.get("Python3_EXECUTABLE:") or ""
 
 
 def same_abi(python):
@@ -44,7 +46,8 @@ def same_abi(python):
 
 
 def build_dir():
-    """(folder, configure): the CMake build folder to use and whether to configure it."""
+    """(folder, configure): the CMake build folder to use and whether to configure it. A
+    configured folder is never configured again (its cache stays as its owner made it)."""
     if os.environ.get("FACET_BUILD_DIR"):
         folder = pathlib.Path(os.environ["FACET_BUILD_DIR"]).resolve()
         return folder, cached_python(folder) is None
@@ -52,7 +55,8 @@ def build_dir():
     python = cached_python(default)
     if python and same_abi(python):
         return default, False
-    return ROOT / "build" / "pip", True
+    private = ROOT / "build" / "pip"
+    return private, cached_python(private) is None
 
 
 class CMakeBuild(build_ext):
