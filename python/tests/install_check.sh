@@ -4,6 +4,7 @@
 # downloaded), and `import facet` from a folder outside the tree.
 # Usage: install_check.sh PYTHON SOURCE_DIR   (FACET_BUILD_DIR: the build folder to reuse)
 set -euo pipefail
+unset PYTHONPATH  # the import below must find the installed package, not a build folder
 python=$1
 source_dir=$2
 tmp=$(mktemp -d)
