@@ -202,7 +202,10 @@ def test_zome_panel_equals_the_cli(tmp_path, cli):
 
 
 def test_zome_panel_faces_are_planar_and_convex():
-    model, report = facet.zome.panel(facet.generate("hemisphere", resolution=4), faces=40, threads=1)
+    stages = []
+    model, report = facet.zome.panel(facet.generate("hemisphere", resolution=4), faces=40, threads=1,
+                                     progress=lambda stage, fraction: stages.append(stage))
+    assert stages and stages[0] == "field"
     assert sum(report["panels_by_type"].values()) == len(model.faces)
     assert report["result"]["table_10_1"]["faces"] == len(model.faces)
     P = model.nodes
