@@ -104,8 +104,8 @@ void bind_pointfold(py::module_& m) {
         auto run = with_progress(progress, [&](Progress& p) {
           return pointfold::run_pointfold(mesh.mesh, ro, allow_custom, p);
         });
-        if (!run.fabrication.buildable()) throw SolverError(pointfold::failure_message(run));
         json j = pointfold::report_json(mesh.mesh, run);
+        if (!run.fabrication.buildable()) raise_solver_error(pointfold::failure_message(run), std::move(j));
         j["status"] = "ok";
         return make_pointfold(run, to_python(j));
       },
@@ -132,7 +132,7 @@ void bind_pointfold(py::module_& m) {
       without improvement (0: exhaustive). split_margin (0): sub-prism split margin.
   dissolve (3): dies of at most this many triangles dissolved into others.
   allow_custom: accept custom elements (triangles of empty validity volumes); without it they
-      raise SolverError naming them.
+      raise SolverError naming them (its `report` attribute holds the report).
   progress: callable(stage, fraction).
 Returns a PointFold: apexes, die, die_angles (radians), heights, prescribed_heights, valid,
 elements_csv, dies_csv (the CLI's tables) and report (the CLI's --report: input statistics,

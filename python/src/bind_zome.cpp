@@ -229,8 +229,8 @@ void bind_panel(py::module_& m) {
             py::gil_scoped_release release;
             v = zome_panel::verify_paneling(r, p);
           }
-          if (!v.failure.empty()) throw SolverError(v.failure);
           j["verification"] = v.report;
+          if (!v.failure.empty()) raise_solver_error(v.failure, std::move(j));
         }
         return py::make_tuple(Model{std::move(r.model)}, to_python(j));
       },
@@ -262,7 +262,7 @@ are filled optimally (Algorithm 10.1) with panels of P (29 triangles, 118 quads,
 Returns (ZomeModel, report): the report of `facet zome panel --report` without the file names
 (options, result with Table 10.1's columns and timings, mode_table_10_1, panels_by_type,
 verification, status). Raises TopologyError (not a disk), InputError, SolverError (the result
-failed the independent check); Ctrl-C stops the growing and raises KeyboardInterrupt.)doc");
+failed the independent check; its `report` attribute holds the report); Ctrl-C stops the growing and raises KeyboardInterrupt.)doc");
 }
 
 }  // namespace

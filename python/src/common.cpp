@@ -75,7 +75,7 @@ py::object faces_object(const PolyMesh& mesh) {
       py::ssize_t k = 0;
       for (auto v : mesh.fv_range(f)) a(f.idx(), k++) = v.idx();
     }
-    return std::move(out);
+    return out;
   }
   py::list out;
   for (auto f : mesh.faces()) {
@@ -85,12 +85,22 @@ py::object faces_object(const PolyMesh& mesh) {
     for (std::size_t k = 0; k < ids.size(); ++k) a(static_cast<py::ssize_t>(k)) = ids[k];
     out.append(face);
   }
-  return std::move(out);
+  return out;
 }
 
 py::object to_python(const json& j) {
   // Looked up per call: a static py::object would be released after the interpreter is gone.
   return py::module_::import("json").attr("loads")(j.dump());
+}
+
+void raise_solver_error(const std::string& message, json report) {
+  report["status"] = "failed";
+  report["reason"] = message;
+  py::object type = py::module_::import("facet._facet").attr("SolverError");
+  py::object error = type(message);
+  error.attr("report") = to_python(report);
+  PyErr_SetObject(type.ptr(), error.ptr());
+  throw py::error_already_set();
 }
 
 ProgressBridge::ProgressBridge(py::object callback)

@@ -38,6 +38,10 @@ py::object faces_object(const PolyMesh& mesh);
 /// A JSON value as the equivalent Python object (dict, list, float, ...).
 py::object to_python(const json& j);
 
+/// Raises facet.SolverError(message) carrying the attribute `report`: `report` with status
+/// "failed" and the reason, as the CLI writes it for a failed run.
+[[noreturn]] void raise_solver_error(const std::string& message, json report);
+
 /// Raised through the library when the user pressed Ctrl-C during a call.
 struct Interrupted : std::exception {
   const char* what() const noexcept override { return "interrupted"; }

@@ -106,6 +106,24 @@ def test_pointfold_bad_options_raise_input_error():
         facet.pointfold(facet.generate("quad-grid", resolution=3))
 
 
+def pit():
+    """Six triangles around a vertex far below their rim: no valid apex exists for any."""
+    V = [[0, 0, -10]] + [[math.cos(i * math.pi / 3), math.sin(i * math.pi / 3), 0] for i in range(6)]
+    return facet.Mesh(np.array(V, dtype=float), [[0, 1 + i, 1 + (i + 1) % 6] for i in range(6)])
+
+
+def test_pointfold_custom_elements_fail_with_the_report_unless_allowed():
+    small = dict(prism_level=4, max_level=8, phase_one_level=3)
+    with pytest.raises(facet.SolverError, match="custom_elements") as failure:
+        facet.pointfold(pit(), **small)
+    report = failure.value.report
+    assert report["status"] == "failed" and report["fabrication"]["buildable"] is False
+    assert sorted(e["face"] for e in report["custom_elements"]) == list(range(6))
+    pf = facet.pointfold(pit(), allow_custom=True, **small)
+    assert not pf.valid.any()
+    assert pf.report["result"]["custom_dies"] == 6
+
+
 # ---- zome approx ----------------------------------------------------------------------------
 
 # Reproducible: one thread, a seed, and a proposal limit that ends the run before the clock.
