@@ -7,7 +7,7 @@ Where the extension is built:
   the one running pip: only the target _facet is brought up to date there, so the libraries
   already built are reused (nothing is rebuilt when `make python` ran before);
 - else build/pip, configured for this interpreter (tests and benchmarks off; ccache if found).
-setuptools' own folders go to build/setuptools."""
+setuptools' own folders (build, egg-info) go to build/setuptools, none into the sources."""
 import os
 import pathlib
 import shutil
@@ -79,10 +79,11 @@ class CMakeBuild(build_ext):
         self.copy_file(str(built), str(target))
 
 
+(ROOT / "build" / "setuptools").mkdir(parents=True, exist_ok=True)
 setup(
     packages=["facet"],
     package_dir={"": "python"},
     ext_modules=[Extension("facet._facet", sources=[])],
     cmdclass={"build_ext": CMakeBuild},
-    options={"build": {"build_base": "build/setuptools"}},
+    options={"build": {"build_base": "build/setuptools"}, "egg_info": {"egg_base": "build/setuptools"}},
 )
