@@ -16,7 +16,7 @@ PACKAGES=(
   libgtest-dev             # unit tests
   python3-dev pybind11-dev python3-pybind11 python3-numpy  # the Python package (python/)
   python3-pytest           # its tests (run by make test)
-  python3-setuptools python3-venv  # pip install --no-build-isolation . into a venv
+  python3-setuptools python3-wheel python3-venv  # pip install --no-build-isolation . into a venv
   python3-matplotlib       # examples/python/planarize_plot.py
 )
 # `facet view`: node and npm build the page's script (three.js and esbuild from npm, pinned by
