@@ -16,7 +16,8 @@ def cli():
 
 @pytest.fixture
 def data_dir():
-    path = pathlib.Path(os.environ.get("FACET_DATA_DIR", ""))
-    if not path.is_dir():
+    value = os.environ.get("FACET_DATA_DIR")  # unset: skipped (Path("") would be the cwd)
+    path = pathlib.Path(value) if value else None
+    if path is None or not path.is_dir():
         pytest.skip(f"shared data folder absent ({path}): acceptance-style checks skipped")
     return path

@@ -171,6 +171,20 @@ def test_zome_approx_model_is_a_closed_zome_mesh_of_the_input_genus():
     assert report["options"]["seed"] == 3 and report["options"]["threads"] == 1
 
 
+def test_zome_approx_continues_from_an_initial_model():
+    sphere = facet.generate("icosphere")
+    first, _ = facet.zome.approx(sphere, **APPROX)
+    options = dict(APPROX)
+    del options["nodes"]
+    second, report = facet.zome.approx(sphere, init=first, **options)
+    assert report["options"]["init"] == "model"
+    assert "voxelization" not in report
+    assert report["initial_model"]["nodes"] == len(first.nodes)
+    assert facet.zome.check(second)["valid"] is True
+    with pytest.raises(facet.InputError, match="init"):
+        facet.zome.approx(sphere, init=first, nodes=60)
+
+
 def test_zome_approx_rejects_bad_input():
     with pytest.raises(facet.TopologyError):
         facet.zome.approx(facet.generate("hemisphere"), nodes=60)
