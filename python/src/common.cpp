@@ -75,7 +75,7 @@ py::object faces_object(const PolyMesh& mesh) {
       py::ssize_t k = 0;
       for (auto v : mesh.fv_range(f)) a(f.idx(), k++) = v.idx();
     }
-    return std::move(out);
+    return out;
   }
   py::list out;
   for (auto f : mesh.faces()) {
@@ -85,12 +85,22 @@ py::object faces_object(const PolyMesh& mesh) {
     for (std::size_t k = 0; k < ids.size(); ++k) a(static_cast<py::ssize_t>(k)) = ids[k];
     out.append(face);
   }
-  return std::move(out);
+  return out;
 }
 
 py::object to_python(const json& j) {
   // Looked up per call: a static py::object would be released after the interpreter is gone.
   return py::module_::import("json").attr("loads")(j.dump());
+}
+
+void raise_solver_error(const std::string& message, json report) {
+  report["status"] = "failed";
+  report["reason"] = message;
+  py::object type = py::module_::import("facet._facet").attr("SolverError");
+  py::object error = type(message);
+  error.attr("report") = to_python(report);
+  PyErr_SetObject(type.ptr(), error.ptr());
+  throw py::error_already_set();
 }
 
 ProgressBridge::ProgressBridge(py::object callback)
@@ -140,6 +150,58 @@ void ProgressBridge::raise_pending() {
   }
   if (interrupted_) {
     PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
+}
+
+Progress StopBridge::progress() {
+  return Progress([this](const std::string& stage, double fraction, const std::string&) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (updates_.empty() || updates_.back().first != stage) {
+        updates_.emplace_back(stage, fraction);
+      } else {
+        updates_.back().second = fraction;
+      }
+    }
+    // Never throw through an OpenMP region (even a one-thread one): only at level 0.
+    if (stop.load() && omp_get_level() == 0) throw Interrupted();
+  });
+}
+
+void StopBridge::poll() {
+  std::vector<std::pair<std::string, double>> updates;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    updates.swap(updates_);
+  }
+  if (stop.load()) return;
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() != 0) {
+    // Keep what the signal handler raised (KeyboardInterrupt for Ctrl-C) for raise_pending().
+    py::error_already_set e;
+    failed_ = true;
+    error_type_ = e.type();
+    error_value_ = e.value();
+    error_trace_ = e.trace();
+    stop = true;
+    return;
+  }
+  if (callback_.is_none()) return;
+  try {
+    for (const auto& [stage, fraction] : updates) callback_(stage, fraction);
+  } catch (py::error_already_set& e) {
+    failed_ = true;
+    error_type_ = e.type();
+    error_value_ = e.value();
+    error_trace_ = e.trace();
+    stop = true;
+  }
+}
+
+void StopBridge::raise_pending() {
+  if (failed_) {
+    PyErr_Restore(error_type_.release().ptr(), error_value_.release().ptr(), error_trace_.release().ptr());
     throw py::error_already_set();
   }
 }
