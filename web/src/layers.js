@@ -1,9 +1,12 @@
-// three.js objects for the scene's layers: meshes coloured per face, struts as instanced
-// cylinders and balls as instanced spheres, each coloured per element by a field.
+// three.js objects for the scene's layers: a mesh as one triangle draw with per-face colours and
+// its polygon edges as one LineSegments, struts as instanced cylinders and balls as instanced
+// spheres, each coloured per element by a field. Everything is built from typed arrays in flat
+// loops (no per-face JS objects).
 import * as THREE from 'three';
 import { fieldColorFn, valueRange } from './colormap.js';
 
-/// Builds the object of a layer; `layer.object`, `layer.recolor(field, range)` are set.
+/// Builds the object of a layer; `layer.pickable`, `layer.elementOf(hit)` and
+/// `layer.recolor(field)` are set.
 export function buildLayer(layer, defaultRadius) {
   if (layer.type === 'mesh') return buildMesh(layer);
   if (layer.type === 'struts') return buildStruts(layer, defaultRadius);
@@ -16,71 +19,112 @@ export function fieldRange(field) {
   return field.range;
 }
 
+const LUT_SIZE = 1024;
+
+/// Per-element colours as bytes (rgb): continuous fields through a table of the colour map,
+/// categories once per id.
 function elementColors(layer, count, field) {
-  const colors = new Float32Array(3 * count);
-  const base = layer.color || [0.8, 0.8, 0.8];
-  const fn = field ? fieldColorFn(field, fieldRange(field)) : null;
-  if (!fn) {
+  const colors = new Uint8Array(3 * count);
+  const byte = (x) => Math.round(255 * Math.min(1, Math.max(0, x)));
+  if (!field) {
+    const base = (layer.color || [0.8, 0.8, 0.8]).map(byte);
     for (let i = 0; i < 3 * count; i += 3) { colors[i] = base[0]; colors[i + 1] = base[1]; colors[i + 2] = base[2]; }
     return colors;
   }
+  const fn = fieldColorFn(field, fieldRange(field));
+  const V = field.values;
+  if (field.scale === 'category') {
+    const seen = new Map();
+    for (let i = 0; i < count; ++i) {
+      const v = V[i];
+      let c = seen.get(v);
+      if (c === undefined) { c = fn(v).map(byte); seen.set(v, c); }
+      colors[3 * i] = c[0]; colors[3 * i + 1] = c[1]; colors[3 * i + 2] = c[2];
+    }
+    return colors;
+  }
+  // Continuous: the map's position of each value, then the table.
+  const log = field.scale === 'log', range = fieldRange(field);
+  const a = log ? Math.log10(range[0]) : range[0], b = log ? Math.log10(range[1]) : range[1];
+  const scale = (LUT_SIZE - 1) / (b - a || 1);
+  const lut = new Uint8Array(3 * LUT_SIZE);
+  for (let k = 0; k < LUT_SIZE; ++k) {
+    const c = fn(log ? Math.pow(10, a + k / scale) : a + k / scale);
+    lut[3 * k] = byte(c[0]); lut[3 * k + 1] = byte(c[1]); lut[3 * k + 2] = byte(c[2]);
+  }
+  const nan = fn(NaN).map(byte);
   for (let i = 0; i < count; ++i) {
-    const c = fn(field.values[i]);
-    colors[3 * i] = c[0]; colors[3 * i + 1] = c[1]; colors[3 * i + 2] = c[2];
+    const v = V[i];
+    let c = nan, o = 0;
+    if (Number.isFinite(v)) {
+      const x = log ? (v > 0 ? Math.log10(v) : a) : v;
+      c = lut;
+      o = 3 * Math.min(LUT_SIZE - 1, Math.max(0, Math.round((x - a) * scale)));
+    }
+    colors[3 * i] = c[o]; colors[3 * i + 1] = c[o + 1]; colors[3 * i + 2] = c[o + 2];
   }
   return colors;
 }
 
-/// Polygon edges for the wireframe: the triangles' edges but those between two triangles of the
-/// same face (the diagonals of its triangulation).
-function polygonEdges(T, tf, nv) {
-  const seen = new Map();
-  for (let t = 0; t < T.length / 3; ++t)
-    for (let k = 0; k < 3; ++k) {
-      const a = T[3 * t + k], b = T[3 * t + ((k + 1) % 3)];
-      const key = a < b ? a * nv + b : b * nv + a;
-      const g = seen.get(key);
-      if (g === undefined) seen.set(key, tf[t]);
-      else if (g === tf[t]) seen.set(key, -1);
-    }
-  const edges = new Uint32Array(2 * seen.size);
-  let n = 0;
-  for (const [key, f] of seen) {
-    if (f === -1) continue;
-    edges[n++] = Math.floor(key / nv);
-    edges[n++] = key % nv;
-  }
-  return edges.subarray(0, n);
+/// Faces in their colours under a light from the viewer's side, both sides lit alike: a small
+/// shader (software WebGL compiles it in a fraction of MeshLambertMaterial's time), and the
+/// colours come out as the legend shows them.
+function faceMaterial(opacity) {
+  return new THREE.ShaderMaterial({
+    vertexColors: true, side: THREE.DoubleSide, transparent: opacity < 1,
+    polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
+    uniforms: { opacity: { value: opacity } },
+    vertexShader: `varying vec3 vColor; varying vec3 vNormal;
+      void main() {
+        vColor = color; vNormal = normalMatrix * normal;
+        gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
+      }`,
+    fragmentShader: `uniform float opacity; varying vec3 vColor; varying vec3 vNormal;
+      void main() {
+        float d = abs(dot(normalize(vNormal), vec3(0.27, 0.36, 0.89)));
+        gl_FragColor = vec4(vColor * (0.42 + 0.58 * d), opacity);
+      }`,
+  });
 }
 
 function buildMesh(layer) {
   const P = layer.positions, T = layer.triangles, tf = layer.triangle_face;
   const nt = T.length / 3;
-  const pos = new Float32Array(9 * nt);
-  for (let i = 0; i < 3 * nt; ++i) {
-    const v = 3 * T[i];
-    pos[3 * i] = P[v]; pos[3 * i + 1] = P[v + 1]; pos[3 * i + 2] = P[v + 2];
+  // Unshared corners (flat per-face colours), with the triangles' normals.
+  const pos = new Float32Array(9 * nt), nrm = new Float32Array(9 * nt);
+  for (let t = 0; t < nt; ++t) {
+    const a = 3 * T[3 * t], b = 3 * T[3 * t + 1], c = 3 * T[3 * t + 2], o = 9 * t;
+    const ax = P[a], ay = P[a + 1], az = P[a + 2];
+    const bx = P[b], by = P[b + 1], bz = P[b + 2];
+    const cx = P[c], cy = P[c + 1], cz = P[c + 2];
+    pos[o] = ax; pos[o + 1] = ay; pos[o + 2] = az;
+    pos[o + 3] = bx; pos[o + 4] = by; pos[o + 5] = bz;
+    pos[o + 6] = cx; pos[o + 7] = cy; pos[o + 8] = cz;
+    const ux = bx - ax, uy = by - ay, uz = bz - az, vx = cx - ax, vy = cy - ay, vz = cz - az;
+    let nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    const len = Math.hypot(nx, ny, nz) || 1;
+    nx /= len; ny /= len; nz /= len;
+    nrm[o] = nrm[o + 3] = nrm[o + 6] = nx;
+    nrm[o + 1] = nrm[o + 4] = nrm[o + 7] = ny;
+    nrm[o + 2] = nrm[o + 5] = nrm[o + 8] = nz;
   }
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.BufferAttribute(pos, 3));
-  geometry.computeVertexNormals();
-  const color = new THREE.BufferAttribute(new Float32Array(9 * nt), 3);
+  geometry.setAttribute('normal', new THREE.BufferAttribute(nrm, 3));
+  const color = new THREE.BufferAttribute(new Uint8Array(9 * nt), 3, true);
   geometry.setAttribute('color', color);
-  const material = new THREE.MeshLambertMaterial({
-    vertexColors: true, side: THREE.DoubleSide, polygonOffset: true,
-    polygonOffsetFactor: 1, polygonOffsetUnits: 1,
-    transparent: layer.role === 'input', opacity: layer.role === 'input' ? 0.55 : 1,
-  });
+  const material = faceMaterial(layer.role === 'input' ? 0.55 : 1);
   const mesh = new THREE.Mesh(geometry, material);
   const group = new THREE.Group();
   group.add(mesh);
-  const edges = polygonEdges(T, tf, P.length / 3);
-  if (edges.length) {
+  const edges = layer.edges;
+  if (edges && edges.length) {
     const eg = new THREE.BufferGeometry();
     eg.setAttribute('position', new THREE.BufferAttribute(P, 3));
     eg.setIndex(new THREE.BufferAttribute(edges, 1));
-    group.add(new THREE.LineSegments(eg, new THREE.LineBasicMaterial({
-      color: 0x202020, transparent: true, opacity: 0.45 })));
+    layer.edgeLines = new THREE.LineSegments(eg, new THREE.LineBasicMaterial({
+      color: 0x202020, transparent: true, opacity: 0.45 }));
+    group.add(layer.edgeLines);
   }
   layer.pickable = mesh;
   layer.elementOf = (hit) => tf[hit.faceIndex];
@@ -88,12 +132,13 @@ function buildMesh(layer) {
     const fc = elementColors(layer, layer.face_count, field);
     const a = color.array;
     for (let t = 0; t < nt; ++t) {
-      const f = 3 * tf[t], r = fc[f], g = fc[f + 1], b = fc[f + 2];
-      for (let k = 9 * t; k < 9 * t + 9; k += 3) { a[k] = r; a[k + 1] = g; a[k + 2] = b; }
+      const f = 3 * tf[t], r = fc[f], g = fc[f + 1], b = fc[f + 2], o = 9 * t;
+      a[o] = a[o + 3] = a[o + 6] = r;
+      a[o + 1] = a[o + 4] = a[o + 7] = g;
+      a[o + 2] = a[o + 5] = a[o + 8] = b;
     }
     color.needsUpdate = true;
   };
-  layer.object = group;
   return group;
 }
 
@@ -110,10 +155,9 @@ function instanced(layer, geometry, count, place) {
   layer.recolor = (field) => {
     const c = elementColors(layer, count, field);
     const col = new THREE.Color();
-    for (let i = 0; i < count; ++i) mesh.setColorAt(i, col.setRGB(c[3 * i], c[3 * i + 1], c[3 * i + 2]));
+    for (let i = 0; i < count; ++i) mesh.setColorAt(i, col.setRGB(c[3 * i] / 255, c[3 * i + 1] / 255, c[3 * i + 2] / 255));
     if (mesh.instanceColor) mesh.instanceColor.needsUpdate = true;
   };
-  layer.object = mesh;
   return mesh;
 }
 

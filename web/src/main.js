@@ -10,6 +10,9 @@ import { cssColor, formatNumber, viridis, categoryColor } from './colormap.js';
 import { plotSeries } from './plot.js';
 import { STYLE } from './style.js';
 
+/// Triangles drawn at first above which the page draws without multisampling and edges.
+const LARGE_SCENE = 60000;
+
 function h(tag, attrs = {}, ...children) {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs)) {
@@ -28,11 +31,17 @@ function elementCount(layer) {
 }
 
 function bounds(layers) {
-  const box = new THREE.Box3();
+  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
   for (const l of layers) {
     const P = l.positions;
-    for (let i = 0; i + 2 < P.length; i += 3) box.expandByPoint(new THREE.Vector3(P[i], P[i + 1], P[i + 2]));
+    for (let i = 0; i + 2 < P.length; i += 3)
+      for (let k = 0; k < 3; ++k) {
+        const x = P[i + k];
+        if (x < lo[k]) lo[k] = x;
+        if (x > hi[k]) hi[k] = x;
+      }
   }
+  const box = new THREE.Box3(new THREE.Vector3(...lo), new THREE.Vector3(...hi));
   if (box.isEmpty()) box.set(new THREE.Vector3(-1, -1, -1), new THREE.Vector3(1, 1, 1));
   return box;
 }
@@ -41,17 +50,18 @@ function legend(layer, field, onRange) {
   const box = h('div', { class: 'legend', 'data-field': field.name });
   box.append(h('div', { class: 'legend-title' }, `${layer.name}: ${field.name}` + (field.unit ? ` (${field.unit})` : '')));
   if (field.scale === 'category') {
+    // The ids that occur, in order (at most 24 listed).
     const cats = field.categories || [];
-    let max = -1;
-    for (const v of field.values) if (Number.isFinite(v) && v > max) max = v;
-    const n = cats.length || Math.round(max) + 1;
+    const present = new Set();
+    for (const v of field.values) if (Number.isFinite(v) && v >= 0) present.add(Math.round(v));
+    const ids = Array.from(present).sort((a, b) => a - b);
     const list = h('div', { class: 'swatches' });
-    for (let k = 0; k < Math.min(n, 24); ++k) {
+    for (const k of ids.slice(0, 24)) {
       const c = cats[k] && cats[k].color ? cats[k].color : categoryColor(k);
       list.append(h('span', { class: 'swatch' }, h('i', { style: `background:${cssColor(c)}` }),
         cats[k] ? cats[k].name : String(k)));
     }
-    if (n > 24) list.append(h("span", { class: "swatch" }, `... ids up to ${n - 1}`));
+    if (ids.length > 24) list.append(h('span', { class: 'swatch' }, `... ${ids.length} ids, up to ${ids[ids.length - 1]}`));
     box.append(list);
     return box;
   }
@@ -121,7 +131,13 @@ function main() {
   const pick = h('div', { id: 'pick' }, 'Click a face, strut or ball for its id and values.');
   document.body.append(h('div', { id: 'app' }, h('div', { id: 'stage' }, canvas, pick), side));
 
-  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+  // Large scenes: no multisampling (software WebGL draws 100k faces 4 times slower with it) and
+  // no polygon edges at first (denser than the pixels; the "edges" box shows them).
+  const shown = scene.layers.filter((l) => l.visible !== false);
+  const triangles = shown.reduce((n, l) => n + (l.triangles ? l.triangles.length / 3 : 0) +
+    (l.type === 'struts' ? 16 * elementCount(l) : l.type === 'balls' ? 80 * elementCount(l) : 0), 0);
+  const large = triangles > LARGE_SCENE;
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: !large, preserveDrawingBuffer: true });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   renderer.setClearColor(0xf4f4f2);
   const world = new THREE.Scene();
@@ -166,28 +182,44 @@ function main() {
   const layerRows = h('div', { id: 'layers' });
   const checks = [];
   const radius = diag / 400;
+  // A layer's geometry is built when it is first shown (hidden input layers cost nothing).
+  const edgesBox = h('input', { type: 'checkbox', id: 'edges' });
+  edgesBox.checked = !large;
+  const show = (l, visible) => {
+    if (visible && !l.recolor) {
+      l.object.add(buildLayer(l, radius));
+      l.recolor(l.active);
+      if (l.edgeLines) l.edgeLines.visible = edgesBox.checked;
+    }
+    l.object.visible = visible;
+  };
+  edgesBox.addEventListener('change', () => {
+    for (const l of scene.layers) if (l.edgeLines) l.edgeLines.visible = edgesBox.checked;
+    requestRender();
+  });
   for (const l of scene.layers) {
-    world.add(buildLayer(l, radius));
+    l.object = new THREE.Group();
+    world.add(l.object);
     l.active = (l.fields || []).find((f) => f.name === l.default_field) || (l.fields || [])[0] || null;
-    l.object.visible = l.visible !== false;
-    l.recolor(l.active);
+    show(l, l.visible !== false);
     const check = h('input', { type: 'checkbox', class: 'layer-visible' });
     check.checked = l.object.visible;
-    check.addEventListener('change', () => { l.object.visible = check.checked; refreshLegends(); requestRender(); });
+    check.addEventListener('change', () => { show(l, check.checked); refreshLegends(); requestRender(); });
     checks.push([l, check]);
     const select = h('select', { class: 'layer-field' }, h('option', { value: '' }, 'plain'));
     for (const f of l.fields || []) select.append(h('option', { value: f.name }, f.name));
     select.value = l.active ? l.active.name : '';
     select.addEventListener('change', () => {
       l.active = (l.fields || []).find((f) => f.name === select.value) || null;
-      l.recolor(l.active); refreshLegends(); requestRender();
+      if (l.recolor) l.recolor(l.active);
+      refreshLegends(); requestRender();
     });
     layerRows.append(h('div', { class: 'layer-row' }, h('label', {}, check, ` ${l.name} `),
       h('span', { class: 'count' }, `${elementCount(l)} ${l.type === 'mesh' ? 'faces' : l.type}`), select));
   }
   const swap = () => {
     const showInput = checks.some(([l, c]) => l.role !== 'input' && c.checked);
-    for (const [l, c] of checks) if (l.role === 'input' || l.role === 'output') { c.checked = (l.role === 'input') === showInput; l.object.visible = c.checked; }
+    for (const [l, c] of checks) if (l.role === 'input' || l.role === 'output') { c.checked = (l.role === 'input') === showInput; show(l, c.checked); }
     refreshLegends(); requestRender();
   };
   const hasInput = scene.layers.some((l) => l.role === 'input');
@@ -195,6 +227,7 @@ function main() {
   if (hasInput) buttons.append(h('button', { id: 'swap', onclick: swap }, 'input / output'));
   const shot = h('a', { id: 'screenshot-link', download: (scene.title || 'facet') + '.png' });
   buttons.append(h('button', { id: 'screenshot', onclick: () => { render(); shot.href = canvas.toDataURL('image/png'); shot.click(); } }, 'screenshot'), shot);
+  buttons.append(h('label', { class: 'edges' }, edgesBox, ' edges'));
   buttons.append(h('button', { id: 'reset', onclick: () => { controls.reset(); requestRender(); } }, 'reset view'));
 
   side.append(h('h1', {}, scene.title || 'facet'), h('div', { class: 'subtitle' }, scene.subtitle || ''),
@@ -216,6 +249,9 @@ function main() {
 
   marks.built = performance.now();
   render();
+  // The frame is drawn when one of its pixels can be read back (WebGL works asynchronously).
+  const gl = renderer.getContext();
+  gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
   marks.drawn = performance.now();
   window.facetTiming = marks;
   window.facetRender = render;

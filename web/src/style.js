@@ -11,6 +11,7 @@ h1 { font-size: 16px; margin: 4px 0; word-break: break-all; }
 h2 { font-size: 13px; margin: 12px 0 4px; border-bottom: 1px solid #ddd; }
 .subtitle { color: #666; word-break: break-all; }
 .buttons button { margin: 6px 4px 0 0; }
+.buttons label.edges { margin: 6px 6px 0 0; white-space: nowrap; }
 .layer-row { margin: 3px 0; }
 .layer-row .count { color: #777; margin-right: 6px; }
 .legend { margin: 6px 0; }

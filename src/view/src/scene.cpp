@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <cstring>
+#include <unordered_map>
+#include <utility>
 
 #include "facet/core/metrics.h"
 #include "facet/core/polygon_triangulation.h"
@@ -24,13 +26,23 @@ std::string f32(const std::vector<Vec3>& points) {
   return base64(v.data(), v.size() * sizeof(float));
 }
 
+/// Index lists (triangles, struts): each index minus the one before it, zigzag-mapped
+/// (0, -1, 1, -2, ... -> 0, 1, 2, 3, ...) and written as LEB128 varints (7 bits a byte, high bit:
+/// more bytes follow). Neighbouring elements share nearby vertices, so most take 1 or 2 bytes.
 template <std::size_t N>
-std::string u32(const std::vector<std::array<int, N>>& items) {
-  std::vector<std::uint32_t> v;
-  v.reserve(N * items.size());
+std::string delta_varints(const std::vector<std::array<int, N>>& items) {
+  std::vector<std::uint8_t> out;
+  out.reserve(2 * N * items.size());
+  std::int64_t previous = 0;
   for (const auto& a : items)
-    for (int x : a) v.push_back(static_cast<std::uint32_t>(x));
-  return base64(v.data(), v.size() * sizeof(std::uint32_t));
+    for (int x : a) {
+      const std::int64_t d = std::int64_t(x) - previous;
+      previous = x;
+      std::uint64_t z = d >= 0 ? std::uint64_t(d) << 1 : (std::uint64_t(-d) << 1) - 1;
+      for (; z >= 0x80; z >>= 7) out.push_back(static_cast<std::uint8_t>(z | 0x80));
+      out.push_back(static_cast<std::uint8_t>(z));
+    }
+  return base64(out.data(), out.size());
 }
 
 std::string u32(const std::vector<int>& items) {
@@ -47,7 +59,31 @@ const char* type_name(Layer::Type t) {
   return "mesh";
 }
 
-json layer_json(const Layer& l) {
+/// The polygon edges the page draws as lines: bit k of mask[t] is the edge from corner k to k+1
+/// of triangle t. An edge two triangles of one face share is a diagonal of the face's
+/// triangulation and left out; every other edge is set once over the mesh.
+std::vector<std::uint8_t> edge_mask(const Layer& l) {
+  std::vector<std::uint8_t> mask(l.triangles.size(), 0);
+  struct First {
+    int face;
+    long slot;  // 3 t + k of the first triangle edge; -1: a diagonal
+  };
+  std::unordered_map<std::uint64_t, First> seen;
+  seen.reserve(2 * l.triangles.size());
+  for (std::size_t t = 0; t < l.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const auto a = static_cast<std::uint32_t>(l.triangles[t][k]);
+      const auto b = static_cast<std::uint32_t>(l.triangles[t][(k + 1) % 3]);
+      const std::uint64_t key = a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a);
+      const auto [it, inserted] = seen.try_emplace(key, First{l.triangle_face[t], long(3 * t + k)});
+      if (!inserted && it->second.face == l.triangle_face[t]) it->second.slot = -1;
+    }
+  for (const auto& [key, first] : seen)
+    if (first.slot >= 0) mask[first.slot / 3] |= std::uint8_t(1u << (first.slot % 3));
+  return mask;
+}
+
+json layer_json(const Layer& l, int topology_of) {
   json j;
   j["type"] = type_name(l.type);
   j["name"] = l.name;
@@ -56,8 +92,13 @@ json layer_json(const Layer& l) {
   j["visible"] = l.visible;
   j["color"] = l.color;
   j["positions"] = f32(l.positions);
-  if (l.type == Layer::Type::Mesh) {
-    j["triangles"] = u32(l.triangles);
+  if (l.type == Layer::Type::Mesh && topology_of >= 0) {
+    j["topology_of"] = topology_of;  // the page takes triangles and edges from that layer
+    j["face_count"] = l.face_count;
+  } else if (l.type == Layer::Type::Mesh) {
+    j["triangles"] = delta_varints(l.triangles);
+    const std::vector<std::uint8_t> edges = edge_mask(l);
+    j["edge_mask"] = base64(edges.data(), edges.size());
     // Triangles are in face order: per-face counts (one byte each) unless a face has more.
     std::vector<std::uint8_t> counts(static_cast<std::size_t>(l.face_count), 0);
     bool small = true, ordered = true;
@@ -71,7 +112,7 @@ json layer_json(const Layer& l) {
     else j["triangle_face"] = u32(l.triangle_face);
     j["face_count"] = l.face_count;
   } else if (l.type == Layer::Type::Struts) {
-    j["segments"] = u32(l.segments);
+    j["segments"] = delta_varints(l.segments);
   }
   if (l.radius > 0) j["radius"] = l.radius;
   if (!l.default_field.empty()) j["default_field"] = l.default_field;
@@ -126,7 +167,18 @@ json Scene::to_json() const {
   j["title"] = title;
   j["subtitle"] = subtitle;
   j["layers"] = json::array();
-  for (const auto& l : layers) j["layers"].push_back(layer_json(l));
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    // A mesh with an earlier mesh's faces (an output over its input) shares its triangles.
+    const Layer& l = layers[i];
+    int same = -1;
+    for (std::size_t k = 0; k < i && same < 0 && l.type == Layer::Type::Mesh; ++k) {
+      const Layer& o = layers[k];
+      if (o.type == Layer::Type::Mesh && o.positions.size() == l.positions.size() &&
+          o.face_count == l.face_count && o.triangles == l.triangles && o.triangle_face == l.triangle_face)
+        same = static_cast<int>(k);
+    }
+    j["layers"].push_back(layer_json(l, same));
+  }
   j["figures"] = json::array();
   for (const auto& f : figures) j["figures"].push_back(json::array({f.section, f.key, f.value}));
   j["series"] = json::array();

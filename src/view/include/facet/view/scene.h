@@ -1,9 +1,15 @@
 #pragma once
 // The scene of a `facet view` page: layers (meshes, struts, balls) with per-element fields, the
 // report's key figures and series. It is what the page's script draws; to_json() is the schema
-// the script reads (web/src/scene.js): arrays as base64 of little-endian float32 / uint32 /
-// uint8; a mesh's triangle_face goes as per-face triangle counts (face_triangles, uint8) when
-// its triangles are in face order and no face has more than 255.
+// the script reads (web/src/scene.js), every array base64:
+//   positions, field values: little-endian float32;
+//   triangles, segments: index lists as zigzag deltas of consecutive indices in LEB128 varints;
+//   face_triangles: per-face triangle counts (uint8) when the triangles are in face order and no
+//     face has more than 255, else triangle_face (uint32);
+//   edge_mask: per triangle (uint8), bit k: its edge from corner k to k+1 is drawn as a polygon
+//     edge (each edge once; the diagonals of a face's triangulation are not);
+//   topology_of: a mesh with the triangles of an earlier mesh layer (an output over its input)
+//     names that layer instead of repeating triangles, counts and edges.
 #include <array>
 #include <string>
 #include <vector>
