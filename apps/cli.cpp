@@ -119,6 +119,7 @@ void run(const std::string& command, const CommonOptions& options,
   };
   try {
     check_report_path(options);
+    check_result_page(command, options.html_path);
     int code = body(report);
     if (code == 0 && !options.html_path.empty()) write_result_page(options.html_path, report);
     if (!report.contains("status")) finish_report(code == 0 ? "ok" : "failed");

@@ -13,6 +13,18 @@ void add_html_option(CLI::App& sub, std::string& page) {
                  "Also write a self-contained HTML page of the result (see `facet view`)");
 }
 
+void check_result_page(const std::string& command, const std::string& page) {
+  if (page.empty()) return;
+  if (command == "view")
+    throw InputError("--html: `facet view` writes its page to -o already; leave out --html");
+  if (command == "zome info")
+    throw InputError("--html: `facet zome info` prints the system's tables and has no model to show");
+  check_output_path(page);
+  if (!view::viewer_available())
+    throw InputError(page + ": this facet was built without npm, so the page's script is missing "
+                     "(install npm, reconfigure and rebuild)");
+}
+
 void write_result_page(const std::string& page, json& report) {
   view::Scene scene;
   view::ViewOptions options;

@@ -36,6 +36,7 @@ void register_view(CLI::App& app) {
   cli::add_common_options(*sub, opts->common);
   sub->callback([opts] {
     cli::run("view", opts->common, [&](json& report) {
+      cli::check_outputs({opts->output});
       opts->options.show_input = !opts->no_input;
       std::vector<std::filesystem::path> results(opts->results.begin(), opts->results.end());
       auto progress = cli::stderr_progress("view", opts->common);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -92,4 +93,51 @@ TEST(ViewCli, BadInputIsExitTwoWithoutPage) {
   r = run_cli("view '" + (dir / "x.json").string() + "' -o '" + page.string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_FALSE(fs::exists(page));
+}
+
+TEST(ViewCli, InfoHtmlShowsTheMeshByPlanarityAndFaceDegree) {
+  if (!facet::view::viewer_available()) GTEST_SKIP() << "built without npm";
+  facet::test::TempDir dir;
+  const auto mesh = dir / "grid.obj", rep = dir / "r.json", page = dir / "info.html";
+  ASSERT_EQ(run_cli("generate quad-grid -o '" + mesh.string() + "' -q").exit_code, 0);
+  const auto r = run_cli("info '" + mesh.string() + "' -q --report '" + rep.string() + "' --html '" + page.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto scene = scene_of(page);
+  ASSERT_EQ(scene["layers"].size(), 1u);
+  const auto& layer = scene["layers"][0];
+  EXPECT_EQ(layer["role"], "output");
+  std::map<std::string, nlohmann::json> fields;
+  for (const auto& f : layer["fields"]) fields[f["name"]] = f;
+  ASSERT_TRUE(fields.contains("face degree"));
+  ASSERT_TRUE(fields.contains("planarity"));  // a quad mesh
+  EXPECT_EQ(fields["face degree"]["scale"], "category");
+  EXPECT_EQ(fields["face degree"]["categories"][4]["name"], "4-gon");
+  bool faces_figure = false;
+  for (const auto& f : scene["figures"]) faces_figure |= f[0] == "statistics" && f[1] == "faces";
+  EXPECT_TRUE(faces_figure);
+}
+
+// --html is checked with the other outputs, before the work: nothing is computed or written.
+TEST(ViewCli, HtmlIsRefusedBeforeTheWork) {
+  facet::test::TempDir dir;
+  const auto grid = dir / "grid.obj", out = dir / "p.obj", page = dir / "p.html";
+  ASSERT_EQ(run_cli("generate quad-grid -o '" + grid.string() + "' -q").exit_code, 0);
+  auto r = run_cli("planarize '" + grid.string() + "' -o '" + out.string() + "' -q --html '" +
+                   (dir / "no" / "p.html").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  r = run_cli("info '" + grid.string() + "' -q --html '" + dir.path().string() + "'");  // a folder
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_cli("zome info -q --html '" + page.string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no model to show"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(page));
+  r = run_cli("view '" + grid.string() + "' -o '" + (dir / "v.html").string() + "' -q --html '" + page.string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir / "v.html"));
+  EXPECT_FALSE(fs::exists(page));
+  r = run_cli("view '" + grid.string() + "' -o '" + (dir / "no" / "v.html").string() + "' -q");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
 }

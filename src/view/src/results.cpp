@@ -108,12 +108,38 @@ void add_input_fields(Layer& out, const PolyMesh& output, const PolyMesh& input)
   if (same_vertices) out.fields.push_back(std::move(displacement));
 }
 
+/// The report's input file: "input" as a path, or an object with "path" or "file".
 std::string input_path(const json& report) {
-  if (!report.contains("input") || !report["input"].is_object()) return "";
+  if (!report.contains("input")) return "";
+  if (report["input"].is_string()) return report["input"].get<std::string>();
+  if (!report["input"].is_object()) return "";
   for (const char* key : {"path", "file"})
     if (report["input"].contains(key) && report["input"][key].is_string())
       return report["input"][key].get<std::string>();
   return "";
+}
+
+/// `facet info`: the mesh itself, by planarity and by face degree (the corners of each face).
+void add_info(Scene& scene, const fs::path& mesh_file) {
+  PolyMesh mesh;
+  Layer l = mesh_file_layer(mesh_file, "output", &mesh);
+  l.name = mesh_file.filename().string();
+  Field degree{"face degree", "linear", "corners", {}, {}};
+  int max_degree = 0;
+  for (auto f : mesh.faces()) {
+    degree.values.push_back(mesh.valence(f));
+    max_degree = std::max(max_degree, static_cast<int>(mesh.valence(f)));
+  }
+  if (max_degree <= 12) {  // few degrees: one colour each, named "3-gon", "4-gon", ...
+    static const std::array<std::array<double, 3>, 13> palette{{
+        {0.6, 0.6, 0.6}, {0.6, 0.6, 0.6}, {0.6, 0.6, 0.6}, {0.94, 0.56, 0.23}, {0.30, 0.55, 0.80},
+        {0.36, 0.70, 0.36}, {0.62, 0.42, 0.75}, {0.85, 0.33, 0.36}, {0.55, 0.40, 0.30},
+        {0.90, 0.55, 0.75}, {0.74, 0.74, 0.25}, {0.25, 0.75, 0.78}, {0.35, 0.35, 0.35}}};
+    degree.scale = "category";
+    for (int k = 0; k <= max_degree; ++k) degree.categories.push_back({std::to_string(k) + "-gon", palette[k]});
+  }
+  l.fields.push_back(std::move(degree));
+  scene.layers.push_back(std::move(l));
 }
 
 void add_spaceframe(Scene& scene, const std::vector<fs::path>& files) {
@@ -209,7 +235,9 @@ void add_report(Scene& scene, const json& report, const fs::path& base, const Vi
   }
 
   const std::string in = input_path(report);
-  if (options.show_input && !in.empty()) {
+  if (command == "info" && !in.empty()) {
+    add_info(scene, locate(in, base));
+  } else if (options.show_input && !in.empty()) {
     const fs::path path = locate(in, base);
     if (is_zome_model(path)) {
       for (auto& l : detail::zome_layers(zome::read_model(path), "input: " + path.filename().string(), "input")) {
