@@ -1,12 +1,18 @@
-// Benchmark of `facet view` (issue #21): the page of a 100k-face result (a twisted quad grid as
-// the output over the flat grid as its input, both with their per-face fields), its size, the
-// time to build it, and the time Chromium takes to open it (web/test/check_page.mjs:
-// performance timing of the load, and the time until window.facetReady). Run via `make bench`;
-// the browser part is skipped when node or chromium is absent.
+// Benchmark of `facet view` (issue #21): pages of twisted quad grids (the output over the flat
+// grid as its input, both with their per-face fields) and of any results given, their size, the
+// time to build them, and the time headless Chromium takes to open them (web/test/check_page.mjs,
+// one browser for all pages: the navigation timing's load event, the time until
+// window.facetReady, and the page script's own marks). Run via `make bench`:
+//   facet_bench_view_page [N ...] [RESULT ...]
+// N: grid sizes (N x N quads; default 32 100 317, about 1k, 10k and 100k faces); RESULT: a
+// report, result folder, mesh or Zome model. The browser part is skipped when node or chromium
+// is absent. With FACET_BENCH_KEEP set, the pages and results stay in $TMPDIR/facet-bench-view.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "facet/core/generators.h"
 #include "facet/core/io.h"
@@ -16,37 +22,92 @@
 using namespace facet;
 namespace fs = std::filesystem;
 
+namespace {
+
+struct Page {
+  std::string name;
+  fs::path html;
+  std::size_t faces = 0, bytes = 0;
+  double scene_s = 0, write_s = 0;
+};
+
+Page make_page(const std::string& name, const fs::path& result, const fs::path& dir) {
+  Page p{name, dir / (name + ".html")};
+  Stopwatch clock;
+  const view::Scene scene = view::build_scene({result}, {}, Progress::none());
+  p.scene_s = clock.seconds();
+  clock = Stopwatch();
+  p.bytes = view::write_page(scene, p.html).bytes;
+  p.write_s = clock.seconds();
+  for (const auto& l : scene.layers)
+    if (l.type == view::Layer::Type::Mesh && l.visible) p.faces += l.element_count();
+  return p;
+}
+
+/// A planarize-like report: the twisted grid over the flat one.
+fs::path grid_result(int n, const fs::path& dir) {
+  const fs::path out = dir / ("grid" + std::to_string(n) + ".obj"), in = dir / ("flat" + std::to_string(n) + ".obj");
+  write_mesh(out, generate::twisted_quad_grid(n, 0.6));
+  write_mesh(in, generate::twisted_quad_grid(n, 0.0));
+  const json report = {{"command", "planarize"}, {"input", {{"path", in.string()}}}, {"files_written", {out.string()}}};
+  const fs::path r = dir / ("grid" + std::to_string(n) + ".json");
+  write_file_atomically(r, [&](std::ostream& s) { s << report.dump(); });
+  return r;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 317;  // 317^2 = 100489 quads
   if (!view::viewer_available()) {
     std::printf("view_page: facet was built without npm, no viewer script\n");
     return 0;
   }
-  const fs::path dir = fs::temp_directory_path() / ("facet-bench-view-" + std::to_string(n));
+  std::vector<int> sizes;
+  std::vector<fs::path> results;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (!a.empty() && a.find_first_not_of("0123456789") == std::string::npos) sizes.push_back(std::stoi(a));
+    else results.emplace_back(a);
+  }
+  if (sizes.empty() && results.empty()) sizes = {32, 100, 317};
+  const fs::path dir = fs::temp_directory_path() / "facet-bench-view";
   fs::create_directories(dir);
-  write_mesh(dir / "output.obj", generate::twisted_quad_grid(n, 0.6));
-  write_mesh(dir / "input.obj", generate::twisted_quad_grid(n, 0.0));
-  json report = {{"command", "planarize"},
-                 {"input", {{"path", (dir / "input.obj").string()}}},
-                 {"files_written", {(dir / "output.obj").string()}}};
-  write_file_atomically(dir / "report.json", [&](std::ostream& s) { s << report.dump(); });
+  std::vector<Page> pages;
+  for (int n : sizes) pages.push_back(make_page("grid" + std::to_string(n), grid_result(n, dir), dir));
+  for (std::size_t i = 0; i < results.size(); ++i)
+    pages.push_back(make_page("result" + std::to_string(i), results[i], dir));
 
-  Stopwatch clock;
-  const view::Scene scene = view::build_scene({dir / "report.json"}, {}, Progress::none());
-  const double build = clock.seconds();
-  clock = Stopwatch();
-  const view::PageInfo info = view::write_page(scene, dir / "page.html");
-  const double write = clock.seconds();
-  std::printf("view_page: %zu faces per layer, %zu layers, page %.2f MiB, scene %.2f s, page %.2f s\n",
-              scene.layers.front().element_count(), info.layers, info.bytes / 1048576.0, build, write);
+  std::string cmd = "node '" + (fs::path(FACET_SOURCE_DIR) / "web/test/check_page.mjs").string() + "'";
+  for (std::size_t i = 0; i < pages.size(); ++i)
+    cmd += std::string(i ? " --" : "") + " '" + pages[i].html.string() + "' '" + (dir / "shot.png").string() + "' --legend";
+  std::string output;
+  if (FILE* pipe = popen((cmd + " 2>&1").c_str(), "r")) {
+    char buf[4096];
+    for (std::size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) output.append(buf, n);
+    pclose(pipe);
+  }
+  std::vector<json> opened;
+  std::istringstream lines(output);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("{\"ok\"", 0) == 0) opened.push_back(json::parse(line, nullptr, false));
+  if (opened.size() != pages.size()) std::printf("view_page: browser: %s\n", output.c_str());
 
-  const fs::path script = fs::path(FACET_SOURCE_DIR) / "web/test/check_page.mjs";
-  const std::string cmd = "node '" + script.string() + "' '" + (dir / "page.html").string() + "' '" +
-                          (dir / "page.png").string() + "' --layers 2 --legend 2>&1";
-  std::printf("view_page: browser: ");
-  std::fflush(stdout);
-  const int rc = std::system(cmd.c_str());
-  std::printf("view_page: browser check exit %d (2: no browser)\n", WEXITSTATUS(rc));
-  fs::remove_all(dir);
+  std::printf("view_page: page, shown faces, MiB, scene s, write s | Chromium: load ms, ready ms, "
+              "script start / decoded / built / drawn ms\n");
+  for (std::size_t i = 0; i < pages.size(); ++i) {
+    const Page& p = pages[i];
+    std::printf("view_page: %-8s %8zu %7.2f %6.2f %6.2f", p.name.c_str(), p.faces, p.bytes / 1048576.0,
+                p.scene_s, p.write_s);
+    if (i < opened.size() && opened[i].is_object() && opened[i].contains("timing")) {
+      const json& o = opened[i];
+      const json& t = o["timing"];
+      std::printf(" | %6.0f %6.0f   %5.0f / %5.0f / %5.0f / %5.0f  %s", o.value("load_ms", -1.0),
+                  o.value("ready_ms", -1.0), t.value("start", -1.0), t.value("decoded", -1.0),
+                  t.value("built", -1.0), t.value("drawn", -1.0), o.value("ok", false) ? "ok" : o["problems"].dump().c_str());
+    }
+    std::printf("\n");
+  }
+  if (!std::getenv("FACET_BENCH_KEEP")) fs::remove_all(dir);  // set: keep the pages and results
+  else std::printf("view_page: kept %s\n", dir.string().c_str());
   return 0;
 }
