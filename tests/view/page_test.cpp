@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <set>
 
 #include "../../src/view/src/readers.h"
 #include "../../src/view/src/zome_layers.h"
@@ -31,6 +32,23 @@ std::vector<unsigned char> unbase64(const std::string& s) {
     buf = (buf << 6) | static_cast<unsigned>(a.find(c));
     bits += 6;
     if (bits >= 8) { bits -= 8; out.push_back(static_cast<unsigned char>((buf >> bits) & 255)); }
+  }
+  return out;
+}
+
+/// LEB128 varints of zigzag deltas back to the index list (the page's decoding, written again).
+std::vector<long> undelta(const std::vector<unsigned char>& bytes) {
+  std::vector<long> out;
+  long previous = 0, z = 0;
+  int shift = 0;
+  for (unsigned char b : bytes) {
+    z |= long(b & 127) << shift;
+    shift += 7;
+    if (b & 128) continue;
+    previous += (z & 1) ? -((z + 1) / 2) : z / 2;
+    out.push_back(previous);
+    z = 0;
+    shift = 0;
   }
   return out;
 }
@@ -175,4 +193,44 @@ TEST(ViewZome, StrutColoursAreTheSystemsAndPanelsHaveTypes) {
   EXPECT_EQ(struts.fields[0].categories[0].name, "blue");
   EXPECT_EQ(layers[1].positions.size(), 3u);
   EXPECT_EQ(layers[2].fields[0].values[0], tri->type);  // the type in P the system's table gives
+}
+
+TEST(ViewScene, TrianglesAsDeltasEdgesOnceAndTheInputSharesTheOutputsTriangles) {
+  const PolyMesh grid = twisted_quad_grid(4, 0.5);
+  Scene s;
+  s.layers.push_back(mesh_layer(grid, "out", "output"));
+  s.layers.push_back(mesh_layer(twisted_quad_grid(4, 0.0), "in", "input"));  // same faces
+  s.layers.push_back(mesh_layer(icosphere(1), "ico", "output"));
+  const json j = s.to_json();
+  const auto& out = j["layers"][0];
+  const auto tris = undelta(unbase64(out["triangles"].get<std::string>()));
+  ASSERT_EQ(tris.size(), 3 * s.layers[0].triangles.size());
+  for (std::size_t t = 0; t < s.layers[0].triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(tris[3 * t + k], s.layers[0].triangles[t][k]);
+  // The edges drawn are the mesh's edges, each once (no quad diagonal).
+  const auto mask = unbase64(out["edge_mask"].get<std::string>());
+  ASSERT_EQ(mask.size(), s.layers[0].triangles.size());
+  std::set<std::pair<long, long>> drawn;
+  std::size_t bits = 0;
+  for (std::size_t t = 0; t < mask.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (mask[t] & (1 << k)) {
+        const long a = tris[3 * t + k], b = tris[3 * t + (k + 1) % 3];
+        drawn.insert({std::min(a, b), std::max(a, b)});
+        ++bits;
+      }
+  EXPECT_EQ(bits, grid.n_edges());
+  std::set<std::pair<long, long>> edges;
+  for (auto e : grid.edges()) {
+    const long a = grid.from_vertex_handle(grid.halfedge_handle(e, 0)).idx();
+    const long b = grid.to_vertex_handle(grid.halfedge_handle(e, 0)).idx();
+    edges.insert({std::min(a, b), std::max(a, b)});
+  }
+  EXPECT_EQ(drawn, edges);
+  const auto& in = j["layers"][1];
+  EXPECT_EQ(in["topology_of"], 0);
+  EXPECT_FALSE(in.contains("triangles"));
+  EXPECT_EQ(in["face_count"], out["face_count"]);
+  EXPECT_FALSE(j["layers"][2].contains("topology_of"));  // other faces: its own triangles
+  EXPECT_EQ(undelta(unbase64(j["layers"][2]["triangles"].get<std::string>())).size(), 3u * 80u);
 }
