@@ -1,6 +1,7 @@
 // three.js objects for the scene's layers: a mesh as one triangle draw with per-face colours and
 // its polygon edges as one LineSegments, struts as instanced cylinders and balls as instanced
-// spheres, each coloured per element by a field. Everything is built from typed arrays in flat
+// spheres (as one LineSegments and one Points object when there are many), each coloured per
+// element by a field. Everything is built from typed arrays in flat
 // loops (no per-face JS objects).
 import * as THREE from 'three';
 import { fieldColorFn, valueRange } from './colormap.js';
@@ -161,8 +162,54 @@ function instanced(layer, geometry, count, place) {
   return mesh;
 }
 
+/// Above this many struts or balls a layer is drawn as lines or points: software WebGL draws
+/// instanced cylinders slowly (30k struts: seconds a frame).
+export const INSTANCED_MAX = 5000;
+
+/// Struts as one LineSegments, two corners of their own per strut (its colour).
+function strutLines(layer, n) {
+  const P = layer.positions, S = layer.segments;
+  const pos = new Float32Array(6 * n);
+  for (let i = 0; i < n; ++i) {
+    const a = 3 * S[2 * i], b = 3 * S[2 * i + 1], o = 6 * i;
+    pos[o] = P[a]; pos[o + 1] = P[a + 1]; pos[o + 2] = P[a + 2];
+    pos[o + 3] = P[b]; pos[o + 4] = P[b + 1]; pos[o + 5] = P[b + 2];
+  }
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(pos, 3));
+  const color = new THREE.BufferAttribute(new Uint8Array(6 * n), 3, true);
+  geometry.setAttribute('color', color);
+  const lines = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ vertexColors: true }));
+  layer.pickable = lines;
+  layer.elementOf = (hit) => Math.floor(hit.index / 2);
+  layer.recolor = (field) => {
+    const c = elementColors(layer, n, field), a = color.array;
+    for (let i = 0; i < n; ++i)
+      for (let k = 0; k < 3; ++k) a[6 * i + k] = a[6 * i + 3 + k] = c[3 * i + k];
+    color.needsUpdate = true;
+  };
+  return lines;
+}
+
+/// Balls as one Points object (a few pixels each).
+function ballPoints(layer, n) {
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(layer.positions, 3));
+  const color = new THREE.BufferAttribute(new Uint8Array(3 * n), 3, true);
+  geometry.setAttribute('color', color);
+  const points = new THREE.Points(geometry, new THREE.PointsMaterial({ vertexColors: true, size: 4, sizeAttenuation: false }));
+  layer.pickable = points;
+  layer.elementOf = (hit) => hit.index;
+  layer.recolor = (field) => {
+    color.array.set(elementColors(layer, n, field));
+    color.needsUpdate = true;
+  };
+  return points;
+}
+
 function buildStruts(layer, defaultRadius) {
   const P = layer.positions, S = layer.segments, n = S.length / 2;
+  if (n > INSTANCED_MAX) return strutLines(layer, n);
   const r = layer.radius || defaultRadius;
   const a = new THREE.Vector3(), b = new THREE.Vector3(), d = new THREE.Vector3();
   const up = new THREE.Vector3(0, 1, 0), q = new THREE.Quaternion(), s = new THREE.Vector3();
@@ -177,6 +224,7 @@ function buildStruts(layer, defaultRadius) {
 
 function buildBalls(layer, defaultRadius) {
   const P = layer.positions, n = P.length / 3;
+  if (n > INSTANCED_MAX) return ballPoints(layer, n);
   const r = layer.radius || 2.2 * defaultRadius;
   const p = new THREE.Vector3(), q = new THREE.Quaternion(), s = new THREE.Vector3(r, r, r);
   return instanced(layer, new THREE.IcosahedronGeometry(1, 1), n, (i, m) => {

@@ -5,7 +5,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { readScene } from './scene.js';
-import { buildLayer, fieldRange } from './layers.js';
+import { buildLayer, fieldRange, INSTANCED_MAX } from './layers.js';
 import { cssColor, formatNumber, viridis, categoryColor } from './colormap.js';
 import { plotSeries } from './plot.js';
 import { STYLE } from './style.js';
@@ -96,8 +96,9 @@ function figuresTable(figures) {
 }
 
 /// Picking: a click (not a drag) names the nearest element under the cursor and its values.
-function installPicking(canvas, camera, scene, pick) {
+function installPicking(canvas, camera, scene, pick, pickTolerance) {
   const ray = new THREE.Raycaster();
+  ray.params.Line.threshold = ray.params.Points.threshold = pickTolerance;  // struts/balls as lines/points
   let down = null;
   canvas.addEventListener('pointerdown', (e) => { down = [e.clientX, e.clientY]; });
   canvas.addEventListener('pointerup', (e) => {
@@ -135,7 +136,7 @@ function main() {
   // no polygon edges at first (denser than the pixels; the "edges" box shows them).
   const shown = scene.layers.filter((l) => l.visible !== false);
   const triangles = shown.reduce((n, l) => n + (l.triangles ? l.triangles.length / 3 : 0) +
-    (l.type === 'struts' ? 16 * elementCount(l) : l.type === 'balls' ? 80 * elementCount(l) : 0), 0);
+    (l.type === 'struts' ? 16 * Math.min(elementCount(l), INSTANCED_MAX) : l.type === 'balls' ? 80 * Math.min(elementCount(l), INSTANCED_MAX) : 0), 0);
   const large = triangles > LARGE_SCENE;
   const renderer = new THREE.WebGLRenderer({ canvas, antialias: !large, preserveDrawingBuffer: true });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
@@ -245,7 +246,7 @@ function main() {
   }
   if (scene.figures && scene.figures.length) side.append(h('h2', {}, 'Figures'), figuresTable(scene.figures));
 
-  installPicking(canvas, camera, scene, pick);
+  installPicking(canvas, camera, scene, pick, diag / 300);
 
   marks.built = performance.now();
   render();
