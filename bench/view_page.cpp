@@ -1,12 +1,13 @@
 // Benchmark of `facet view` (issue #21): pages of twisted quad grids (the output over the flat
 // grid as its input, both with their per-face fields) and of any results given, their size, the
 // time to build them, and the time headless Chromium takes to open them (web/test/check_page.mjs,
-// one browser for all pages: the navigation timing's load event, the time until
-// window.facetReady, and the page script's own marks). Run via `make bench`:
+// one browser for all pages, each opened 3 times after a warm-up page: the navigation timing's
+// load event, the browser's CPU time, and the page script's own marks). Run via `make bench`:
 //   facet_bench_view_page [N ...] [RESULT ...]
 // N: grid sizes (N x N quads; default 32 100 317, about 1k, 10k and 100k faces); RESULT: a
 // report, result folder, mesh or Zome model. The browser part is skipped when node or chromium
 // is absent. With FACET_BENCH_KEEP set, the pages and results stay in $TMPDIR/facet-bench-view.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -77,9 +78,14 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < results.size(); ++i)
     pages.push_back(make_page("result" + std::to_string(i), results[i], dir));
 
+  // A warm-up page first (the browser's first page pays its GPU process start), then every page
+  // kRepeats times; the medians are reported.
+  constexpr int kRepeats = 3;
   std::string cmd = "node '" + (fs::path(FACET_SOURCE_DIR) / "web/test/check_page.mjs").string() + "'";
-  for (std::size_t i = 0; i < pages.size(); ++i)
-    cmd += std::string(i ? " --" : "") + " '" + pages[i].html.string() + "' '" + (dir / "shot.png").string() + "' --legend";
+  const std::string shot = " '" + (dir / "shot.png").string() + "' --legend";
+  cmd += " '" + pages.front().html.string() + "'" + shot;
+  for (int r = 0; r < kRepeats; ++r)
+    for (const Page& p : pages) cmd += " -- '" + p.html.string() + "'" + shot;
   std::string output;
   if (FILE* pipe = popen((cmd + " 2>&1").c_str(), "r")) {
     char buf[4096];
@@ -90,20 +96,33 @@ int main(int argc, char** argv) {
   std::istringstream lines(output);
   for (std::string line; std::getline(lines, line);)
     if (line.rfind("{\"ok\"", 0) == 0) opened.push_back(json::parse(line, nullptr, false));
-  if (opened.size() != pages.size()) std::printf("view_page: browser: %s\n", output.c_str());
+  const bool complete = opened.size() == 1 + kRepeats * pages.size();
+  if (!complete) std::printf("view_page: browser: %s\n", output.c_str());
 
-  std::printf("view_page: page, shown faces, MiB, scene s, write s | Chromium: load ms, ready ms, "
-              "script start / decoded / built / drawn ms\n");
+  std::printf("view_page: page, shown faces, MiB, scene s, write s | Chromium, median of %d: load ms, "
+              "browser CPU ms until ready / until the screenshot, script start / decoded / built / drawn ms\n",
+              kRepeats);
   for (std::size_t i = 0; i < pages.size(); ++i) {
     const Page& p = pages[i];
     std::printf("view_page: %-8s %8zu %7.2f %6.2f %6.2f", p.name.c_str(), p.faces, p.bytes / 1048576.0,
                 p.scene_s, p.write_s);
-    if (i < opened.size() && opened[i].is_object() && opened[i].contains("timing")) {
-      const json& o = opened[i];
-      const json& t = o["timing"];
-      std::printf(" | %6.0f %6.0f   %5.0f / %5.0f / %5.0f / %5.0f  %s", o.value("load_ms", -1.0),
-                  o.value("ready_ms", -1.0), t.value("start", -1.0), t.value("decoded", -1.0),
-                  t.value("built", -1.0), t.value("drawn", -1.0), o.value("ok", false) ? "ok" : o["problems"].dump().c_str());
+    if (complete) {
+      auto median = [&](auto get) {
+        std::vector<double> v;
+        for (int r = 0; r < kRepeats; ++r) v.push_back(get(opened[1 + r * pages.size() + i]));
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+      };
+      auto mark = [&](const char* name) {
+        return median([&](const json& o) { return o.contains("timing") ? o["timing"].value(name, -1.0) : -1.0; });
+      };
+      bool ok = true;
+      for (int r = 0; r < kRepeats; ++r) ok = ok && opened[1 + r * pages.size() + i].value("ok", false);
+      std::printf(" | %6.0f %6.0f %6.0f   %5.0f / %5.0f / %5.0f / %5.0f  %s",
+                  median([](const json& o) { return o.value("load_ms", -1.0); }),
+                  median([](const json& o) { return o.value("browser_cpu_ready_ms", -1.0); }),
+                  median([](const json& o) { return o.value("browser_cpu_ms", -1.0); }), mark("start"),
+                  mark("decoded"), mark("built"), mark("drawn"), ok ? "ok" : "check failed");
     }
     std::printf("\n");
   }
