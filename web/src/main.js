@@ -122,18 +122,10 @@ function installPicking(canvas, camera, scene, pick, pickTolerance) {
   });
 }
 
-function main() {
-  const marks = { start: performance.now() };
-  const scene = readScene();
-  marks.decoded = performance.now();
-  document.head.append(h('style', {}, STYLE));
-  const canvas = h('canvas', { id: 'view' });
-  const side = h('div', { id: 'side' });
-  const pick = h('div', { id: 'pick' }, 'Click a face, strut or ball for its id and values.');
-  document.body.append(h('div', { id: 'app' }, h('div', { id: 'stage' }, canvas, pick), side));
-
-  // Large scenes: no multisampling (software WebGL draws 100k faces 4 times slower with it) and
-  // no polygon edges at first (denser than the pixels; the "edges" box shows them).
+/// Renderer, world, camera and controls framing the scene. Large scenes: no multisampling
+/// (software WebGL draws 100k faces 4 times slower with it) and no polygon edges at first
+/// (denser than the pixels; the "edges" box shows them).
+function createView(canvas, scene) {
   const shown = scene.layers.filter((l) => l.visible !== false);
   const triangles = shown.reduce((n, l) => n + (l.triangles ? l.triangles.length / 3 : 0) +
     (l.type === 'struts' ? 16 * Math.min(elementCount(l), INSTANCED_MAX) : l.type === 'balls' ? 80 * Math.min(elementCount(l), INSTANCED_MAX) : 0), 0);
@@ -157,6 +149,20 @@ function main() {
   sun.position.set(0.3, 0.4, 1);
   camera.add(sun);
   world.add(camera);
+  return { renderer, world, camera, controls, diag, large };
+}
+
+function main() {
+  const marks = { start: performance.now() };
+  const scene = readScene();
+  marks.decoded = performance.now();
+  document.head.append(h('style', {}, STYLE));
+  const canvas = h('canvas', { id: 'view' });
+  const side = h('div', { id: 'side' });
+  const pick = h('div', { id: 'pick' }, 'Click a face, strut or ball for its id and values.');
+  document.body.append(h('div', { id: 'app' }, h('div', { id: 'stage' }, canvas, pick), side));
+
+  const { renderer, world, camera, controls, diag, large } = createView(canvas, scene);
 
   let frame = 0;
   const render = () => {
