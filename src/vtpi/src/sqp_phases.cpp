@@ -128,7 +128,10 @@ void Sqp::sqp_phase() {
     if (should_stop(primal_inf, dual_inf, lambda_max)) break;
     double dw = 0;
     bool projected = false;
-    if (!factorize_exact_or_projected(mu_lm_, dw, projected, false)) {
+    // Where the inertia correction fails (J nearly rank deficient at a degenerate iterate), the
+    // row-projected Hessian of the homotopy gives a descent step instead of a hand-over.
+    if (!factorize_exact_or_projected(mu_lm_, dw, projected, false) &&
+        !factorize_exact_or_projected(mu_lm_, dw, projected, true)) {
       status_ = "inertia correction failed";
       break;
     }
