@@ -122,13 +122,21 @@ std::string format_zome_json(const ZomeModel& m) {
     struts.push_back(o.dump());
   }
   for (const auto& f : m.faces) faces.push_back(json(f).dump());
+  // The panel of P of each face (PanelType and PanelShape codes, null outside P).
+  json types = json::array(), shapes = json::array();
+  for (const auto& [type, shape] : face_panels(m)) {
+    types.push_back(type >= 0 ? json(sys.panel_types()[type].code) : json(nullptr));
+    shapes.push_back(shape >= 0 ? json(sys.panel_shapes()[shape].code) : json(nullptr));
+  }
   std::string out = "{";
   for (auto it = head.begin(); it != head.end(); ++it)
     out += "\n \"" + it.key() + "\": " + it.value().dump() + ",";
   out += "\n \"nodes\": " + list(nodes) + ",";
   out += "\n \"struts\": " + list(struts) + ",";
-  out += "\n \"faces\": " + list(faces) + "\n}\n";
-  return out;
+  out += "\n \"faces\": " + list(faces);
+  if (!m.faces.empty())
+    out += ",\n \"face_panel_types\": " + types.dump() + ",\n \"face_panel_shapes\": " + shapes.dump();
+  return out + "\n}\n";
 }
 
 ZomeModel parse_zome_json(const std::string& text, const std::string& name) {
@@ -203,6 +211,24 @@ ZomeModel parse_zome_json(const std::string& text, const std::string& name) {
         for (int v : f)
           if (v < 0 || v >= nn) fail(name, "face " + std::to_string(i) + ": node index out of range");
         m.faces.push_back(f);
+      }
+    }
+    // Optional panel codes per face: they must name the panel the face's struts make.
+    const auto panels = face_panels(m);
+    for (const char* key : {"face_panel_types", "face_panel_shapes"}) {
+      if (!j.contains(key)) continue;
+      const json& codes = j[key];
+      if (!codes.is_array() || codes.size() != m.faces.size())
+        fail(name, std::string("\"") + key + "\" must list one code per face");
+      const bool shape = std::string(key) == "face_panel_shapes";
+      for (std::size_t i = 0; i < codes.size(); ++i) {
+        const int id = shape ? panels[i].second : panels[i].first;
+        const std::string want = id < 0 ? "null"
+                                 : shape ? zome_system().panel_shapes()[id].code
+                                         : zome_system().panel_types()[id].code;
+        const std::string got = codes[i].is_null() ? "null" : codes[i].get<std::string>();
+        if (got != want)
+          fail(name, "face " + std::to_string(i) + ": " + key + " says " + got + ", its struts make " + want);
       }
     }
   } catch (const json::exception& e) {

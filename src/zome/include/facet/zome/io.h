@@ -1,6 +1,8 @@
 #pragma once
 // Zome model files (see docs/zome.md):
-//   .zome.json  facet's exact format (6-integer coordinates, struts with slots, faces, transform)
+//   .zome.json  facet's exact format (6-integer coordinates, struts with slots, faces, transform;
+//               optional "face_panel_types" / "face_panel_shapes": the panel code of each face,
+//               null outside P, checked against the face's struts when read)
 //   .vef        vZome VEF ("vZome VEF 6 field golden", W X Y Z, coordinates "(a,b)" = a*phi + b)
 //   .mesh.json  vZome Simple Mesh JSON (vertices as [ones, phis, divisor] triples)
 //   .obj        export only: faces, struts as `l` lines, one material per colour (+ .mtl)
