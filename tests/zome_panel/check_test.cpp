@@ -4,6 +4,7 @@
 #include <random>
 
 #include "../../src/zome_panel/src/exact_intersect.h"
+#include "facet/zome/collisions.h"
 #include "facet/zome/system.h"
 #include "facet/zome_panel/check.h"
 
@@ -88,6 +89,47 @@ TEST(CheckPaneling, GrowingTestAgreesWithIndependentCheck) {
   EXPECT_GT(intersecting, 20);
   EXPECT_GT(disjoint, 20);
   EXPECT_GT(sharing, 20);
+}
+
+TEST(CheckPaneling, GrowingBallClearanceNeverMissesAnExactStrutBallCollision) {
+  // The growing keeps every Zome ball clear of the struts it does not end on (the strut-ball
+  // condition of `facet zome check`) with a conservative floating-point test; the exact
+  // collision test of src/zome must never find a collision that test let through.
+  const auto& sys = zome::zome_system();
+  const double ball = zome::CollisionOptions{}.ball_radius_b0();
+  std::mt19937 rng(11);
+  int clash = 0, clear = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int va = int(rng() % zome::kZomeVectorCount), vb = int(rng() % zome::kZomeVectorCount);
+    const auto pa = sys.panels(va / 3, va % 3), pb = sys.panels(vb / 3, vb % 3);
+    const zome::PanelLoop& a = pa[rng() % pa.size()];
+    const zome::PanelLoop& b = pb[rng() % pb.size()];
+    ZVec ob;
+    for (int s = 0, n = 1 + int(rng() % 2); s < n; ++s) ob += sys.vector(int(rng() % zome::kZomeVectorCount)).vector;
+    zome::ZomeModel m = two_panels(a, ZVec(), b, ob);
+    if (m.faces[0] == m.faces[1]) continue;
+    for (const auto& f : m.faces)
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const int u = f[i], w = f[(i + 1) % f.size()];
+        bool known = false;
+        for (const auto& st : m.struts) known = known || (st.a == w && st.b == u) || (st.a == u && st.b == w);
+        if (!known) m.add_strut(u, w);
+      }
+    std::array<int, 4> ia{}, ib{};
+    std::array<ZVec, 4> za{}, zb{};
+    for (int i = 0; i < a.sides; ++i) ia[i] = m.faces[0][i], za[i] = m.nodes[ia[i]];
+    for (int i = 0; i < b.sides; ++i) ib[i] = m.faces[1][i], zb[i] = m.nodes[ib[i]];
+    const auto ga = detail::make_geom(a.sides, ia, za), gb = detail::make_geom(b.sides, ib, zb);
+    const bool growing = detail::ball_clash(ga, &gb, ball) || detail::ball_clash(ga, nullptr, ball) ||
+                         detail::ball_clash(gb, nullptr, ball);
+    const zome::CollisionResult exact = zome::find_collisions(m);
+    if (exact.count(zome::CollisionKind::StrutBall) > 0) {
+      ASSERT_TRUE(growing) << "trial " << trial << ": " << exact.collisions.front().message;
+    }
+    (growing ? clash : clear) += 1;
+  }
+  EXPECT_GT(clash, 20);
+  EXPECT_GT(clear, 20);
 }
 
 }  // namespace

@@ -93,6 +93,34 @@ TEST(OptFill, ConcaveNotchIsClosedWithCostZero) {
     for (int k = 0; k < p.sides; ++k) EXPECT_TRUE(g.position(p.nodes[k])[2].is_zero());
 }
 
+/// The loop rotated to start at its smallest node id.
+std::vector<int> canonical(const PlacedPanel& p) {
+  std::vector<int> loop(p.nodes.begin(), p.nodes.begin() + p.sides);
+  std::rotate(loop.begin(), std::min_element(loop.begin(), loop.end()), loop.end());
+  return loop;
+}
+
+TEST(OptFill, ForbiddenPanelsAreNotPlacedAgain) {
+  // Deadlock repair (Section 10.2) forbids the panels of a dead end; OptFill must then find a
+  // different filling of the same segment.
+  Flat f;
+  Grower g(f.mesh, f.proj, f.field, f.frame, f.options);
+  g.start(square(g, ZVec()));
+  const Filling first = g.opt_fill(0, 1);
+  ASSERT_TRUE(first.found);
+  std::vector<std::vector<int>> banned;
+  for (const auto& p : first.panels) {
+    g.forbid(p);
+    banned.push_back(canonical(p));
+  }
+  EXPECT_EQ(g.forbidden_count(), int(first.panels.size()));
+  const Filling second = g.opt_fill(0, 1);
+  ASSERT_TRUE(second.found);
+  EXPECT_LT(second.cost, 1e-20);  // the plane has other zero-cost fillings
+  for (const auto& p : second.panels)
+    EXPECT_EQ(std::count(banned.begin(), banned.end(), canonical(p)), 0);
+}
+
 TEST(OptFill, NoFillingWithinTooSmallDepth) {
   Flat f;
   f.options.max_depth = 1;

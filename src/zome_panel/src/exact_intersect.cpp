@@ -142,7 +142,41 @@ bool sat_intersect(const PanelGeom& p, const PanelGeom& q) {
   return true;
 }
 
+/// Squared distance from c to the segment a-b (doubles).
+double segment_distance2(const std::array<double, 3>& c, const std::array<double, 3>& a,
+                         const std::array<double, 3>& b) {
+  std::array<double, 3> ab{}, ac{};
+  double ll = 0, t = 0;
+  for (int k = 0; k < 3; ++k) {
+    ab[k] = b[k] - a[k], ac[k] = c[k] - a[k];
+    ll += ab[k] * ab[k], t += ab[k] * ac[k];
+  }
+  t = ll > 0 ? std::clamp(t / ll, 0.0, 1.0) : 0.0;
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) d2 += (ac[k] - t * ab[k]) * (ac[k] - t * ab[k]);
+  return d2;
+}
+
+/// Corners of `balls` closer than `limit` to an edge of `edges` not ending in them.
+bool corners_near_edges(const PanelGeom& balls, const PanelGeom& edges, double limit2) {
+  for (int i = 0; i < balls.sides; ++i)
+    for (int e = 0; e < edges.sides; ++e) {
+      const int a = e, b = (e + 1) % edges.sides;
+      if (balls.ids[i] == edges.ids[a] || balls.ids[i] == edges.ids[b]) continue;
+      if (segment_distance2(balls.d[i], edges.d[a], edges.d[b]) < limit2) return true;
+    }
+  return false;
+}
+
 }  // namespace
+
+bool ball_clash(const PanelGeom& p, const PanelGeom* q, double radius) {
+  const double limit = radius + 1e-9;
+  if (!q) return corners_near_edges(p, p, limit * limit);
+  for (int k = 0; k < 3; ++k)
+    if (p.hi[k] < q->lo[k] - limit || q->hi[k] < p.lo[k] - limit) return false;
+  return corners_near_edges(p, *q, limit * limit) || corners_near_edges(*q, p, limit * limit);
+}
 
 bool panels_intersect(const PanelGeom& p, const PanelGeom& q) {
   for (int k = 0; k < 3; ++k)

@@ -26,4 +26,10 @@ PanelGeom make_geom(int sides, const std::array<int, 4>& ids, const std::array<z
 /// margin far above rounding).
 bool panels_intersect(const PanelGeom& p, const PanelGeom& q);
 
+/// Ball clearance (the strut-ball condition of `facet zome check`): some corner of one panel
+/// lies closer than `radius` (b0 units) to an edge of the other (or of itself) that does not
+/// end in it. Conservative: decided in doubles with a margin of 1e-9 b0 on the safe side, so a
+/// panel pair passing it also passes the exact test. `q` == nullptr tests p alone.
+bool ball_clash(const PanelGeom& p, const PanelGeom* q, double radius);
+
 }  // namespace facet::zome_panel::detail

@@ -213,7 +213,7 @@ GrowOutcome grow_front(Grower& g, const PanelOptions& o, Progress& progress,
       bool usable = true;
       for (int k = 1; k <= inner; ++k) {
         const int u = f[(first + k) % m];
-        usable = usable && !g.outside(u) && !g.on_plane(u);
+        usable = usable && !g.outside(u) && !g.on_plane(u) && !(std::size_t(u) < stuck.size() && stuck[u]);
       }
       if (!usable) continue;
       c.first = first;
@@ -245,14 +245,29 @@ GrowOutcome grow_front(Grower& g, const PanelOptions& o, Progress& progress,
     const std::array<long, 3> cell{long(std::floor(p[0] / (2 * longest))), long(std::floor(p[1] / (2 * longest))),
                                    long(std::floor(p[2] / (2 * longest)))};
     const int k = ++failures[cell];
+    std::vector<int> around;
+    for (int j = 0; j <= c.inner + 1; ++j) around.push_back(f[(c.first + j) % f.size()]);
     if (k > o.max_repairs_per_place || out.fixes >= o.max_repairs) {
+      // Repairs exhausted here: the segment's inner nodes are given up and left as a hole in
+      // Z (reported: open places, covered area < 1) instead of being retried.
+      for (int j = 1; j <= c.inner; ++j) {
+        const int u = around[std::size_t(j)];
+        if (std::size_t(u) >= stuck.size()) stuck.resize(u + 1024, 0);
+        stuck[u] = 1;
+      }
       if (std::size_t(v) >= stuck.size()) stuck.resize(v + 1024, 0);
       stuck[v] = 1;
       out.open_places += 1;
       continue;
     }
-    std::vector<int> around;
-    for (int j = 0; j <= c.inner + 1; ++j) around.push_back(f[(c.first + j) % f.size()]);
+    // The panels at the non-fillable segment made the dead end: they may not be placed again,
+    // so the re-fill grows a different configuration (growth is deterministic otherwise).
+    for (const PlacedPanel& q : g.faces())
+      for (int a = 0; a < q.sides; ++a)
+        if (std::find(around.begin(), around.end(), q.nodes[a]) != around.end()) {
+          g.forbid(q);
+          break;
+        }
     g.remove_around(around, k * longest);
     out.fixes += 1;
     if (g.face_count() == 0) g.start(out.initial);

@@ -49,13 +49,20 @@ const ZVec& Grower::position(int v) const { return nodes_[v].z; }
 double Grower::arrival_time(int v) const { return nodes_[v].G; }
 bool Grower::outside(int v) const { return nodes_[v].outside; }
 
-double Grower::cost(int sides, const std::array<int, 4>& ids) {
-  // Key: the loop rotated to start at its smallest id (the orientation is part of the panel).
+Grower::CostKey Grower::loop_key(int sides, const std::array<int, 4>& ids) {
+  // The loop rotated to start at its smallest id (the orientation is part of the panel).
   CostKey key{{-1, -1, -1, -1}};
   int m = 0;
   for (int i = 1; i < sides; ++i)
     if (ids[i] < ids[m]) m = i;
   for (int i = 0; i < sides; ++i) key.n[i] = ids[(m + i) % sides];
+  return key;
+}
+
+void Grower::forbid(const PlacedPanel& p) { forbidden_.insert(loop_key(p.sides, p.nodes)); }
+
+double Grower::cost(int sides, const std::array<int, 4>& ids) {
+  const CostKey key = loop_key(sides, ids);
   auto it = cost_cache_.find(key);
   if (it != cost_cache_.end()) return it->second;
   std::array<Vec3, 4> c;

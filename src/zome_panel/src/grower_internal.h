@@ -68,6 +68,7 @@ struct Grower::State {
 struct Grower::Search {
   std::vector<int> inner;  ///< the segment's inner nodes, left to right
   double min_g = 0;        ///< min G over the segment's nodes
+  int depth_limit = 0;     ///< the current depth of the iterative deepening
   double best_cost = 1e300;
   Filling best;
   long long steps = 0;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "facet/zome/collisions.h"
 #include "grower_internal.h"
 
 namespace facet::zome_panel {
@@ -98,18 +99,26 @@ bool Grower::slot_free(const State& st, int a, int b) const {
 }
 
 bool Grower::intersects(const State& st, const detail::PanelGeom& g) const {
+  // Panel-panel intersections (Section 10.2) and the Zome balls' clearance from struts (the
+  // strut-ball condition of `facet zome check`, ball radius of the default part sizes).
+  static const double ball = zome::CollisionOptions{}.ball_radius_b0();
+  if (detail::ball_clash(g, nullptr, ball)) return true;
+  detail::PanelGeom reach = g;  // the box grown by the ball radius selects the grid cells
+  for (int k = 0; k < 3; ++k) reach.lo[k] -= ball, reach.hi[k] += ball;
   std::vector<int> seen;
-  for (const auto key : grid_cells(g)) {
+  for (const auto key : grid_cells(reach)) {
     auto it = grid_.find(key);
     if (it == grid_.end()) continue;
     for (int f : it->second) {
       if (std::find(seen.begin(), seen.end(), f) != seen.end()) continue;
       seen.push_back(f);
-      if (faces_[f].alive && detail::panels_intersect(g, faces_[f].geom)) return true;
+      if (!faces_[f].alive) continue;
+      if (detail::panels_intersect(g, faces_[f].geom) || detail::ball_clash(g, &faces_[f].geom, ball))
+        return true;
     }
   }
   for (const auto& t : st.geoms)
-    if (detail::panels_intersect(g, t)) return true;
+    if (detail::panels_intersect(g, t) || detail::ball_clash(g, &t, ball)) return true;
   return false;
 }
 
@@ -145,7 +154,13 @@ Filling Grower::opt_fill(std::size_t first, int inner) {
   }
   State st;
   st.front = front_;
-  recurse(s, st, 0);
+  // Iterative deepening over maxdepth (an implementation choice; the optimum over fillings of
+  // up to maxdepth panels is the same): fillings with few panels are found first and their
+  // cost then prunes the deeper searches, which the step budget alone would cut off blindly.
+  for (s.depth_limit = 1; s.depth_limit <= options_.max_depth; ++s.depth_limit) {
+    recurse(s, st, 0);
+    if (s.steps > options_.fill_budget) break;
+  }
   s.best.steps = s.steps;
   return s.best;
 }
@@ -167,9 +182,12 @@ std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, in
   // Panels(s) on the active strut (x -> y): the loops y -> x -> c2 (-> c3).
   std::vector<PlacedPanel> cands;
   const ZVec zy = nodes_[y].z;
-  const Vec3 ny = nodes_[y].normal;
+  const Vec3 ny = nodes_[y].normal, nx = nodes_[x].normal;
   for (const Candidate& c : candidate_table()[vid]) {
-    if (rotate(frame_.rotation, c.normal).dot(ny) < min_dot) continue;
+    // The panel's normal near the surface normal at either end of the active strut (one end
+    // may project onto another sheet of a strongly curved S).
+    const Vec3 cn = rotate(frame_.rotation, c.normal);
+    if (std::max(cn.dot(ny), cn.dot(nx)) < min_dot) continue;
     PlacedPanel p;
     p.sides = c.sides;
     p.type = c.type;
@@ -186,6 +204,7 @@ std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, in
       const int a = p.nodes[k], b = p.nodes[(k + 1) % c.sides];
       ok = edge_free(st, a, b) && slot_free(st, a, b);
     }
+    if (ok && !forbidden_.empty() && forbidden_.count(loop_key(p.sides, p.nodes))) ok = false;
     if (ok && symmetry_ok(p)) cands.push_back(p);
   }
   for (PlacedPanel& p : cands) p.cost = cost(p.sides, p.nodes);  // cached per panel
@@ -222,7 +241,10 @@ void Grower::recurse(Search& s, State& st, int depth) {
     }
     return;
   }
-  if (depth >= options_.max_depth) return;
+  if (depth >= s.depth_limit) return;
+  // At the last level only a panel reaching a node of Z can close the ring around the inner
+  // node (in symmetry mode a new node on Sigma can also complete it).
+  const bool last = depth + 1 == s.depth_limit && !symmetric_;
   const std::size_t m = st.front.size();
   // The active strut points into the first uncovered inner node (left to right); at a symmetry
   // node whose left neighbour is on Sigma it leaves the node instead (Figure 10.9).
@@ -247,6 +269,11 @@ void Grower::recurse(Search& s, State& st, int depth) {
   }
   for (const PlacedPanel& p : cands) {
     if (st.cost + p.cost >= s.best_cost) break;  // sorted: no later panel can do better
+    if (last) {
+      bool closes = false;
+      for (int k = 2; k < p.sides; ++k) closes = closes || in_use(p.nodes[k]);
+      if (!closes) continue;
+    }
     if (s.steps > options_.fill_budget) return;
     std::vector<int> f = st.front;
     std::vector<int> inserted(p.nodes.begin() + 2, p.nodes.begin() + p.sides);

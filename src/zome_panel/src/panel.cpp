@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <cstdio>
+#include <cstdlib>
 
 #include "facet/core/errors.h"
 #include "facet/core/stats.h"
@@ -167,20 +169,27 @@ PanelStats panel_stats(const zome::ZomeModel& m, const PolyMesh& input) {
   }
   st.rms_distance = std::sqrt(sum / count) / diag;
   st.max_distance = mx / diag;
-  // Coverage: a face of S is covered when its centroid projects onto Z along Z's normal (not
-  // onto Z's boundary).
+  // Coverage: a face of S is covered when the closest point of Z to its centroid is not on the
+  // boundary of Z (it lies in a panel or on an interior strut or node of Z: S runs under Z).
   const PolyMesh zmesh = build_polymesh(zsoup, "zome mesh");
   const SurfaceProjector to_z(zmesh);
+  auto on_boundary = [&](const SurfaceProjector::Hit& hit) {
+    for (auto h : zmesh.fh_range(zmesh.face_handle(hit.face))) {
+      if (!zmesh.is_boundary(zmesh.opposite_halfedge_handle(h))) continue;
+      const Vec3 a = to_eigen(zmesh.point(zmesh.from_vertex_handle(h)));
+      const Vec3 b = to_eigen(zmesh.point(zmesh.to_vertex_handle(h)));
+      const double t = std::clamp((hit.point - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+      if ((a + t * (b - a) - hit.point).norm() <= 1e-9 * diag) return true;
+    }
+    return false;
+  };
   double covered = 0, total = 0;
   for (auto f : surface.faces()) {
     const auto c = face_corners(surface, f);
     const Vec3 g = (c[0] + c[1] + c[2]) / 3.0;
     const double area = 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).norm();
     total += area;
-    const auto hit = to_z.project(g);
-    const Vec3 d = g - hit.point;
-    const double len = d.norm();
-    if (len <= 1e-12 * diag || d.cross(hit.face_normal).norm() <= 1e-6 * len) covered += area;
+    if (!on_boundary(to_z.project(g))) covered += area;
   }
   st.covered_area_fraction = total > 0 ? covered / total : 0;
   return st;

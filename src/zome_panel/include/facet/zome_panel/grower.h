@@ -9,6 +9,7 @@
 #include <array>
 #include <memory>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "facet/core/surface.h"
@@ -71,6 +72,10 @@ class Grower {
   /// units) of any of `around`, keeps the largest disk that can be rebuilt from the rest in
   /// growing order, rebuilds the front. Returns the number of panels removed.
   int remove_around(const std::vector<int>& around, double radius);
+  /// Deadlock repair: the panel (these corners, this orientation) may not be placed again, so
+  /// that the re-fill cannot rebuild the configuration that ended in the deadlock.
+  void forbid(const PlacedPanel& panel);
+  int forbidden_count() const { return int(forbidden_.size()); }
 
   /// Symmetry mode (Section 10.3): panels stay in the closed half-space dot(z, normal) >= 0 of
   /// the Zome plane through the origin with exact normal `normal`, use only Zome vectors whose
@@ -130,7 +135,9 @@ class Grower {
   struct CostKeyHash {
     std::size_t operator()(const CostKey& k) const;
   };
+  static CostKey loop_key(int sides, const std::array<int, 4>& nodes);
   std::unordered_map<CostKey, double, CostKeyHash> cost_cache_;
+  std::unordered_set<CostKey, CostKeyHash> forbidden_;
 };
 
 }  // namespace facet::zome_panel

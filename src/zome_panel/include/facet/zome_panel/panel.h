@@ -47,7 +47,7 @@ struct PanelOptions {
   double max_normal_deviation_deg = 70;
   /// Deadlock repair (Section 10.2): radius k * longest strut at the k-th failure near the same
   /// place; a place failing more than `max_repairs_per_place` times is left open.
-  int max_repairs_per_place = 2;
+  int max_repairs_per_place = 4;
   int max_repairs = 200;
   /// Wall-clock limit in seconds (0: none) and an external stop flag (Ctrl-C): the largest
   /// valid partial paneling grown so far is returned with `complete == false`.
