@@ -100,7 +100,9 @@ void run_panel(PanelCmdOptions& o) {
       report["verification"] = verification;
       if (!c.valid || !mc.valid)
         throw SolverError("zome panel: the paneling failed the independent check" +
-                          (c.issues.empty() ? std::string() : " (" + c.issues.front() + ")"));
+                          (!c.issues.empty()    ? " (" + c.issues.front() + ")"
+                           : !mc.issues.empty() ? " (zome check: " + mc.issues.front().message + ")"
+                                                : std::string()));
     }
     for (const auto& out : o.outputs) {
       const auto extra = zome::write_model(out, r.model);

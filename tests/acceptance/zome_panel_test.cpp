@@ -3,9 +3,12 @@
 // `facet zome check` and by the command's independent check, the written files read back.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
+#include "facet/core/io.h"
 #include "facet/zome/io.h"
 #include "facet/zome_panel/check.h"
 #include "test_support.h"
@@ -73,6 +76,110 @@ TEST_P(FreeMode, CompleteValidDiskPaneling) {
 
 INSTANTIATE_TEST_SUITE_P(Patches, FreeMode,
                          ::testing::Values("hemisphere.off", "patch-20.off", "nefertiti.off"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+/// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                    const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double den = 1 / (va + vb + vc);
+  return a + ab * (vb * den) + ac * (vc * den);
+}
+
+/// Fraction of the area of S whose face centroids have their closest point on Z off the
+/// boundary of Z (by brute force over Z's faces, fanned into triangles): the part of S that Z
+/// spans.
+double covered_fraction(const PolyMesh& s, const zome::ZomeModel& z) {
+  std::vector<Eigen::Vector3d> w;
+  for (const auto& n : z.nodes) {
+    const auto p = z.transform.apply(n);
+    w.emplace_back(p[0], p[1], p[2]);
+  }
+  std::map<std::pair<int, int>, int> edge_use;
+  for (const auto& f : z.faces)
+    for (std::size_t i = 0; i < f.size(); ++i)
+      edge_use[{std::min(f[i], f[(i + 1) % f.size()]), std::max(f[i], f[(i + 1) % f.size()])}] += 1;
+  double covered = 0, total = 0;
+  for (auto f : s.faces()) {
+    std::vector<Eigen::Vector3d> c;
+    for (auto v : s.fv_range(f)) c.push_back(to_eigen(s.point(v)));
+    const Eigen::Vector3d g = (c[0] + c[1] + c[2]) / 3;
+    const double area = 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).norm();
+    total += area;
+    double best = 1e300;
+    Eigen::Vector3d q;
+    const std::vector<int>* face = nullptr;
+    for (const auto& zf : z.faces)
+      for (std::size_t k = 1; k + 1 < zf.size(); ++k) {
+        const Eigen::Vector3d h = closest_on_triangle(g, w[zf[0]], w[zf[k]], w[zf[k + 1]]);
+        if ((h - g).squaredNorm() < best) best = (h - g).squaredNorm(), q = h, face = &zf;
+      }
+    bool on_boundary = false;
+    for (std::size_t i = 0; i < face->size(); ++i) {
+      const int a = (*face)[i], b = (*face)[(i + 1) % face->size()];
+      if (edge_use[{std::min(a, b), std::max(a, b)}] != 1) continue;
+      const Eigen::Vector3d e = w[b] - w[a];
+      const double t = std::clamp((q - w[a]).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      on_boundary = on_boundary || (w[a] + t * e - q).norm() < 1e-9 * (1 + w[a].norm());
+    }
+    if (!on_boundary) covered += area;
+  }
+  return covered / total;
+}
+
+class CurvedPatch : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CurvedPatch, CompleteWithoutHoles) {
+  // Strongly curved patches at a coarse scale: deadlocks are repaired (Section 10.2) and the
+  // front reaches the boundary everywhere, without open places.
+  const auto in = patch(GetParam());
+  if (in.empty()) GTEST_SKIP() << "../shared/data/patches/" << GetParam() << " not found";
+  TempDir tmp;
+  const auto out = tmp / "out.zome.json";
+  const auto rep = tmp / "report.json";
+  const auto r = run_cli("zome panel '" + in.string() + "' -o '" + out.string() +
+                         "' --faces 40 --time-limit 600 --quiet --report '" + rep.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = read_json(rep);
+  EXPECT_EQ(j["status"], "complete") << j.dump(1);
+  EXPECT_EQ(j["result"]["growing"]["open_places"], 0);
+  expect_valid_paneling(out);
+  const zome::ZomeModel m = zome::read_model(out);  // also checks the panel codes per face
+  const PolyMesh s = read_mesh(in);
+  const double covered = covered_fraction(s, m);
+  EXPECT_GE(covered, 0.95);
+  EXPECT_NEAR(j["result"]["covered_area_fraction"].get<double>(), covered, 0.01);
+  // The panel code of every face is in the .zome.json; its counts are the report's.
+  const auto file = read_json(out);
+  ASSERT_EQ(file["face_panel_types"].size(), m.faces.size());
+  std::map<std::string, int> counts;
+  for (const auto& code : file["face_panel_types"]) {
+    ASSERT_TRUE(code.is_string());
+    counts[code.get<std::string>()] += 1;
+  }
+  EXPECT_EQ(counts, j["panels_by_type"].get<decltype(counts)>());
+}
+
+INSTANTIATE_TEST_SUITE_P(Patches, CurvedPatch, ::testing::Values("three_peaks.off", "patch-01.off"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)

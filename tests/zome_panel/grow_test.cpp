@@ -49,6 +49,7 @@ TEST(PanelSurface, StopFlagStopsAtOnce) {
   const PanelResult r = panel_surface(m, o);
   EXPECT_EQ(r.status, "stopped");
   EXPECT_EQ(r.stats.faces, 1);  // the initial panel
+  EXPECT_LT(r.stats.covered_area_fraction, 0.1);  // one panel of about 1/100 of the area
   EXPECT_TRUE(check_paneling(r.model).valid);
 }
 
