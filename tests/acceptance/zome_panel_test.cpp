@@ -179,7 +179,8 @@ TEST_P(CurvedPatch, CompleteWithoutHoles) {
   EXPECT_EQ(counts, j["panels_by_type"].get<decltype(counts)>());
 }
 
-INSTANTIATE_TEST_SUITE_P(Patches, CurvedPatch, ::testing::Values("three_peaks.off", "patch-01.off"),
+INSTANTIATE_TEST_SUITE_P(Patches, CurvedPatch,
+                         ::testing::Values("three_peaks.off", "patch-01.off", "hand_open.obj", "lion-head.off"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)
