@@ -162,6 +162,51 @@ SegmentChoice choose_segment(const Grower& g, std::size_t i, const std::vector<c
   return c;
 }
 
+namespace {
+
+/// Deadlock repair (Section 10.2) of the non-fillable segment c around front node v: forbids
+/// the panels at the segment, deletes those within k x b2 of its nodes (k-th failure in this
+/// place) and returns true; or, after `max_repairs_per_place`, gives the segment's inner nodes
+/// up (a hole, counted in open_places) and returns false.
+bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, int v,
+                     std::map<std::array<long, 3>, int>& failures, std::vector<char>& stuck,
+                     GrowOutcome& out) {
+  const double longest = zome::kPhi * zome::kPhi;  // b2, the longest strut (Zome units)
+  const auto& f = g.front();
+  const auto p = g.position(v).to_double();
+  const std::array<long, 3> cell{long(std::floor(p[0] / (2 * longest))), long(std::floor(p[1] / (2 * longest))),
+                                 long(std::floor(p[2] / (2 * longest)))};
+  const int k = ++failures[cell];
+  std::vector<int> around;
+  for (int j = 0; j <= c.inner + 1; ++j) around.push_back(f[(c.first + j) % f.size()]);
+  auto give_up = [&](int u) {
+    if (std::size_t(u) >= stuck.size()) stuck.resize(u + 1024, 0);
+    stuck[u] = 1;
+  };
+  if (k > o.max_repairs_per_place || out.fixes >= o.max_repairs) {
+    // Repairs exhausted here: the segment's inner nodes are left as a hole in Z (reported:
+    // open places, covered area < 1) instead of being retried.
+    for (int j = 1; j <= c.inner; ++j) give_up(around[std::size_t(j)]);
+    give_up(v);
+    out.open_places += 1;
+    return false;
+  }
+  // The panels at the non-fillable segment made the dead end: they may not be placed again,
+  // so the re-fill grows a different configuration (growth is deterministic otherwise).
+  for (const PlacedPanel& q : g.faces())
+    for (int a = 0; a < q.sides; ++a)
+      if (std::find(around.begin(), around.end(), q.nodes[a]) != around.end()) {
+        g.forbid(q);
+        break;
+      }
+  g.remove_around(around, k * longest);
+  out.fixes += 1;
+  if (g.face_count() == 0) g.start(out.initial);
+  return true;
+}
+
+}  // namespace
+
 GrowOutcome grow_front(Grower& g, const PanelOptions& o, Progress& progress,
                        const std::function<bool()>& stop) {
   GrowOutcome out;
@@ -184,7 +229,6 @@ GrowOutcome grow_front(Grower& g, const PanelOptions& o, Progress& progress,
   mark_front();
   push_all();
   std::map<std::array<long, 3>, int> failures;
-  const double longest = zome::kPhi * zome::kPhi;  // b2, the longest strut (Zome units)
   while (!pq.empty()) {
     if (stop()) {
       out.stopped = true;
@@ -241,36 +285,7 @@ GrowOutcome grow_front(Grower& g, const PanelOptions& o, Progress& progress,
       continue;
     }
     // Deadlock (Section 10.2, "Repairing Deadlocks").
-    const auto p = g.position(v).to_double();
-    const std::array<long, 3> cell{long(std::floor(p[0] / (2 * longest))), long(std::floor(p[1] / (2 * longest))),
-                                   long(std::floor(p[2] / (2 * longest)))};
-    const int k = ++failures[cell];
-    std::vector<int> around;
-    for (int j = 0; j <= c.inner + 1; ++j) around.push_back(f[(c.first + j) % f.size()]);
-    if (k > o.max_repairs_per_place || out.fixes >= o.max_repairs) {
-      // Repairs exhausted here: the segment's inner nodes are given up and left as a hole in
-      // Z (reported: open places, covered area < 1) instead of being retried.
-      for (int j = 1; j <= c.inner; ++j) {
-        const int u = around[std::size_t(j)];
-        if (std::size_t(u) >= stuck.size()) stuck.resize(u + 1024, 0);
-        stuck[u] = 1;
-      }
-      if (std::size_t(v) >= stuck.size()) stuck.resize(v + 1024, 0);
-      stuck[v] = 1;
-      out.open_places += 1;
-      continue;
-    }
-    // The panels at the non-fillable segment made the dead end: they may not be placed again,
-    // so the re-fill grows a different configuration (growth is deterministic otherwise).
-    for (const PlacedPanel& q : g.faces())
-      for (int a = 0; a < q.sides; ++a)
-        if (std::find(around.begin(), around.end(), q.nodes[a]) != around.end()) {
-          g.forbid(q);
-          break;
-        }
-    g.remove_around(around, k * longest);
-    out.fixes += 1;
-    if (g.face_count() == 0) g.start(out.initial);
+    if (!repair_deadlock(g, o, c, v, failures, stuck, out)) continue;
     mark_front();
     push_all();
     progress("grow", -1, "deadlock repaired (" + std::to_string(out.fixes) + " fixes)");
