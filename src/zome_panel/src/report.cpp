@@ -53,7 +53,9 @@ PanelVerification verify_paneling(const PanelResult& r, const PanelOptions& p) {
   }
   if (v.failure.empty() && (!c.valid || !mc.valid))
     v.failure = "zome panel: the paneling failed the independent check" +
-                (c.issues.empty() ? std::string() : " (" + c.issues.front() + ")");
+                (!c.issues.empty()    ? " (" + c.issues.front() + ")"
+                 : !mc.issues.empty() ? " (zome check: " + mc.issues.front().message + ")"
+                                      : std::string());
   return v;
 }
 
