@@ -14,6 +14,7 @@
 #include "facet/core/generators.h"
 #include "facet/core/io.h"
 #include "facet/core/report.h"
+#include "facet/spaceframe/layer_intersections.h"
 #include "facet/spaceframe/spaceframe.h"
 
 using namespace facet;

@@ -15,6 +15,7 @@
 #include "facet/core/io.h"
 #include "facet/core/metrics.h"
 #include "facet/spaceframe/detail/interlayer.h"
+#include "facet/spaceframe/layer_intersections.h"
 #include "facet/spaceframe/spaceframe.h"
 #include "facet/vtpi/terms.h"
 #include "test_support.h"

@@ -11,6 +11,7 @@
 #include "facet/core/geometry.h"
 #include "facet/core/metrics.h"
 #include "facet/core/self_intersections.h"
+#include "facet/spaceframe/layer_intersections.h"
 #include "facet/spaceframe/spaceframe.h"
 
 namespace facet::spaceframe {

@@ -11,12 +11,11 @@
 #include <set>
 #include <tuple>
 
-#include "facet/spaceframe/spaceframe.h"
+#include "facet/spaceframe/layer_intersections.h"
 #include "facet/core/polygon_triangulation.h"
 
 namespace facet::spaceframe {
 
-using namespace facet::vtpi;
 namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
