@@ -11,9 +11,8 @@
 #include "facet/core/io.h"
 #include "facet/core/metrics.h"
 #include "facet/core/stats.h"
-#include "facet/vtpi/report_json.h"
-#include "facet/planar/planarize.h"
 #include "facet/spaceframe/output.h"
+#include "facet/spaceframe/report.h"
 #include "facet/spaceframe/spaceframe.h"
 
 namespace facet {
@@ -34,25 +33,8 @@ struct SpaceFrameCli {
        allow_close_nodes = false, allow_short_struts = false;
 };
 
-json minima_json(const std::vector<spaceframe::InequalityMinimum>& v) {
-  json j = json::object();
-  for (const auto& m : v) {
-    json f;
-    f["rows"] = m.rows;
-    f["min_value"] = m.min_value;
-    f["argmin"] = m.argmin;
-    f["where"] = m.where;
-    f["satisfied"] = m.satisfied;
-    j[m.family] = f;
-  }
-  return j;
-}
-
-
-
-int run_spaceframe(SpaceFrameCli& c, json& report) {
-  cli::check_outputs({}, {c.outdir}, c.input);
-  Progress progress = cli::stderr_progress("spaceframe", c.common);
+/// The library's options from the parsed flags.
+spaceframe::SpaceFrameOptions library_options(SpaceFrameCli& c) {
   spaceframe::SpaceFrameOptions o = c.o;
   c.solver.finish();
   o.solver = c.solver.solver;
@@ -63,99 +45,95 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
   o.warm_start = !c.no_warm_start;
   o.merge = !c.no_merge;
   o.boundary = c.boundary == "open" ? spaceframe::BoundaryMode::Open : spaceframe::BoundaryMode::Closed;
+  return o;
+}
 
-  Stopwatch clock;
-  json t;
-  progress("read", -1, c.input);
-  MeshReadInfo info;
-  const PolyMesh mesh = read_mesh(c.input, &info);
-  {
-    json in;
-    in["path"] = c.input;
-    in["stats"] = to_json(compute_mesh_stats(mesh));
-    in["unused_vertices_dropped"] = info.unused_vertices;
-    report["input"] = in;
-  }
-  t["read"] = clock.seconds();
-  json opts;
-  opts["offset"] = o.offset;
-  opts["boundary"] = c.boundary;
-  opts["w_pos"] = o.weights.pos;
-  opts["w_norm"] = o.weights.norm;
-  opts["w_off"] = o.weights.off;
-  opts["w_fair"] = o.weights.fair;
-  opts["w_smo"] = o.weights.smo;
-  opts["vertex_constraints"] = o.vertex_constraints;
-  opts["face_constraints"] = o.face_constraints;
-  opts["edge_constraints"] = o.edge_constraints;
-  opts["clearance"] = o.clearance;
-  opts["edge_active_set"] = o.edge_active_set;
-  opts["edge_active_margin"] = o.edge_active_margin;
-  opts["close_distance"] = o.close_distance;
-  opts["close_fraction"] = o.close_fraction;
-  opts["merge"] = o.merge;
-  opts["merge_close"] = o.merge_distance;
-  opts["merge_fraction"] = o.merge_fraction;
-  opts["node_diameter"] = c.cut.node_diameter;
-  opts["strut_diameter"] = c.cut.strut_diameter;
-  opts["length_tolerance"] = c.cut.length_tolerance;
+/// The library's options and the verification's (the CLI's alone).
+json options_json(const SpaceFrameCli& c, const spaceframe::SpaceFrameOptions& o) {
+  json opts = spaceframe::options_json(o, c.cut);
   opts["min_strut_fraction"] = c.min_strut_fraction;
   opts["allow_self_intersections"] = c.allow_self_intersections;
   opts["allow_close_nodes"] = c.allow_close_nodes;
   opts["allow_short_struts"] = c.allow_short_struts;
-  opts["separation_rounds"] = o.separation_rounds;
-  opts["warm_start"] = o.warm_start;
-  opts["separation_margin"] = o.separation_margin;
-  opts["planarity_tolerance"] = o.planarity_tolerance;
-  opts["tolerance"] = o.solver.tolerance;
-  opts["constraint_tolerance"] = o.solver.constraint_tolerance;
-  opts["max_iterations"] = o.solver.max_iterations;
-  opts["time_limit"] = o.solver.time_limit;
   opts["ipopt"] = c.solver.ipopt;
-  report["options"] = opts;
+  return opts;
+}
+
+/// Independent verification from the written files; a failed check removes the files (or, with
+/// --keep-partial, keeps them under "rejected." names) and throws SolverError.
+spaceframe::FileVerification verify_files(const SpaceFrameCli& c, const spaceframe::SpaceFrameOptions& o,
+                                          const spaceframe::SpaceFrameResult& r,
+                                          const spaceframe::SpaceFrameFiles& files, json& q,
+                                          json& report) {
+  std::vector<std::string> allowed;
+  if (c.allow_self_intersections) allowed.insert(allowed.end(), {"simple_dual_faces", "no_dual_self_intersections"});
+  if (c.allow_close_nodes) allowed.push_back("distinct_nodes");
+  if (c.allow_short_struts) allowed.push_back("strut_length");
+  spaceframe::FabricationLimits lim;
+  lim.min_node_distance = std::max(r.merge_distance_used, c.cut.node_diameter);
+  lim.min_strut_fraction = c.min_strut_fraction;
+  lim.planarity_tolerance = o.planarity_tolerance;
+  spaceframe::FileVerification v = spaceframe::verify_space_frame_files(
+      files, o.boundary, o.solver.constraint_tolerance, lim, allowed);
+  q["verification_from_files"] = {{"dual_face_planarity", to_json(v.dual_face_planarity)},
+                                  {"inequalities", spaceframe::inequalities_json(v.inequalities)}};
+  report["fabrication"] = v.fabrication.to_json();
+  report["fabrication"]["min_node_distance"] = lim.min_node_distance;
+  report["fabrication"]["min_strut_fraction"] = lim.min_strut_fraction;
+  return v;
+}
+
+/// A result that fails its check is not a result: remove what was written, or, with
+/// --keep-partial, keep it under clearly named "rejected." names for inspection.
+[[noreturn]] void reject_files(const SpaceFrameCli& c, const spaceframe::SpaceFrameFiles& files,
+                               const std::string& problem, json& report) {
+  json kept = json::array();
+  for (const fs::path& p : files.all()) {
+    std::error_code ec;
+    if (c.solver.keep_partial) {
+      const fs::path rejected = fs::path(c.outdir) / ("rejected." + p.filename().string());
+      fs::rename(p, rejected, ec);
+      if (!ec) kept.push_back(rejected.string());
+    } else {
+      fs::remove(p, ec);
+    }
+  }
+  report["files_written"] = kept;
+  throw SolverError("spaceframe: " + problem);
+}
+
+int run_spaceframe(SpaceFrameCli& c, json& report) {
+  cli::check_outputs({}, {c.outdir}, c.input);
+  Progress progress = cli::stderr_progress("spaceframe", c.common);
+  const spaceframe::SpaceFrameOptions o = library_options(c);
+
+  Stopwatch clock;
+  progress("read", -1, c.input);
+  MeshReadInfo info;
+  const PolyMesh mesh = read_mesh(c.input, &info);
+  report["input"] = {{"path", c.input},
+                     {"stats", to_json(compute_mesh_stats(mesh))},
+                     {"unused_vertices_dropped", info.unused_vertices}};
+  json t = {{"read", clock.seconds()}};
+  report["options"] = options_json(c, o);
 
   spaceframe::SpaceFrameResult r = spaceframe::build_space_frame(mesh, o, progress);
-  report["solver"] = vtpi::to_json(r.solve);
-  if (r.merged_nodes > 0) report["solver_after_merge"] = vtpi::to_json(r.solve_merged);
-  for (const auto& [name, value] : r.energies) report["energies"][name] = value;
-  report["normalization_scale"] = r.normalization_scale;
-  report["solver"]["active_set_rounds"] = r.rounds;
-  report["solver"]["edge_rows_in_last_solve"] = r.edge_rows_used;
-  report["separation"] = {{"re_solves", r.separation_rounds},
-                          {"rows", r.separation_rows},
-                          {"intersecting_pairs_after_first_solve", r.separation_pairs_first},
-                          {"intersecting_pairs_after_last_solve", r.separation_pairs_last}};
-  report["solver_accepted_without_optimality"] = r.accepted_without_optimality;
-  report["polish"] = {{"max_node_move", r.polish_max_move},
-                      {"max_constraint_violation_after", r.max_constraint_violation}};
-  json q;
-  q["inequalities_solver"] = minima_json(r.inequalities);
-  {
-    json cp = json::array();
-    for (const auto& p : r.close_pairs)
-      cp.push_back({{"triangles", {p.a, p.b}}, {"distance", p.distance}, {"position", p.position}});
-    q["close_node_pairs"] = cp;
-    q["close_distance"] = r.close_distance_used;
-    q["merged_nodes"] = r.merged_nodes;
-    q["merge_distance"] = r.merge_distance_used;
-  }
-  double offset_min = INFINITY, offset_max = -INFINITY, offset_mean = 0;
-  for (double h : r.plane_offsets)
-    offset_min = std::min(offset_min, h), offset_max = std::max(offset_max, h), offset_mean += h;
-  offset_mean /= std::max<std::size_t>(1, r.plane_offsets.size());
-  q["plane_offsets"] = {{"min", offset_min}, {"mean", offset_mean}, {"max", offset_max}};
-  t["setup"] = r.seconds_setup;
-  t["optimize"] = r.solve.seconds_total + r.solve_merged.seconds_total;
+  // The cutting list first: bad part sizes are input errors, found before anything is written.
+  const spaceframe::CuttingList cuts =
+      r.success ? spaceframe::cutting_list(mesh, r.dual.points, r.dual.faces, r.struts, c.cut)
+                : spaceframe::CuttingList{};
+  // The result's figures as the library states them (the Python API's report holds the same).
+  json figures = spaceframe::report_json(r, o, c.cut, cuts);
+  json q = figures["quality"], frame = figures.contains("frame") ? figures["frame"] : json();
+  t.update(figures["times"]);
+  for (const char* key : {"solver", "solver_after_merge", "energies", "normalization_scale", "separation",
+                          "solver_accepted_without_optimality", "polish"})
+    if (figures.contains(key)) report[key] = figures[key];
   auto store = [&] {
     report["quality"] = q;
     report["times"] = t;
   };
   store();
-
-  // The cutting list first: bad part sizes are input errors, found before anything is written.
-  const spaceframe::CuttingList cuts =
-      r.success ? spaceframe::cutting_list(mesh, r.dual.points, r.dual.faces, r.struts, c.cut)
-                : spaceframe::CuttingList{};
   {
     std::error_code ec;
     fs::create_directories(c.outdir, ec);
@@ -174,62 +152,14 @@ int run_spaceframe(SpaceFrameCli& c, json& report) {
   spaceframe::write_space_frame(files, mesh, r, o.boundary, cuts);
   for (const auto& p : files.all()) cli::record_output(report, p);
   t["write"] = clock.seconds();
-  double lmin = INFINITY, lmax = 0, lsum = 0;
-  for (const auto& s : cuts.struts)
-    lmin = std::min(lmin, s.centre_distance), lmax = std::max(lmax, s.centre_distance), lsum += s.centre_distance;
-  report["frame"] = {{"primal_nodes", mesh.n_vertices()},
-                     {"dual_nodes", r.dual.points.size()},
-                     {"dual_faces", r.dual.faces.size()},
-                     {"boundary", c.boundary},
-                     {"boundary_vertices", r.boundary_vertices},
-                     {"boundary_edge_nodes", r.boundary_edge_nodes},
-                     {"corner_nodes", r.corner_nodes},
-                     {"boundary_vertices_without_dual_face",
-                      o.boundary == spaceframe::BoundaryMode::Open ? r.boundary_vertices : 0},
-                     {"struts", r.struts.size()},
-                     {"strut_length", {{"min", lmin}, {"mean", lsum / std::max<std::size_t>(1, r.struts.size())}, {"max", lmax}}},
-                     {"node_allowance", cuts.allowance},
-                     {"length_classes", cuts.classes.size()}};
+  report["frame"] = frame;
 
-  // Independent verification from the written files.
   clock.restart();
   progress("verify", -1, "planarity, inequalities and fabrication conditions from " + c.outdir);
-  std::vector<std::string> allowed;
-  if (c.allow_self_intersections) allowed.insert(allowed.end(), {"simple_dual_faces", "no_dual_self_intersections"});
-  if (c.allow_close_nodes) allowed.push_back("distinct_nodes");
-  if (c.allow_short_struts) allowed.push_back("strut_length");
-  spaceframe::FabricationLimits lim;
-  lim.min_node_distance = std::max(r.merge_distance_used, c.cut.node_diameter);
-  lim.min_strut_fraction = c.min_strut_fraction;
-  lim.planarity_tolerance = o.planarity_tolerance;
-  const spaceframe::FileVerification v = spaceframe::verify_space_frame_files(
-      files, o.boundary, o.solver.constraint_tolerance, lim, allowed);
-  json vj;
-  vj["dual_face_planarity"] = to_json(v.dual_face_planarity);
-  vj["inequalities"] = minima_json(v.inequalities);
-  q["verification_from_files"] = vj;
-  report["fabrication"] = v.fabrication.to_json();
-  report["fabrication"]["min_node_distance"] = lim.min_node_distance;
-  report["fabrication"]["min_strut_fraction"] = lim.min_strut_fraction;
+  const spaceframe::FileVerification v = verify_files(c, o, r, files, q, report);
   t["verify"] = clock.seconds();
   store();
-  if (!v.problem.empty()) {
-    // A result that fails its check is not a result: remove what was written, or, with
-    // --keep-partial, keep it under clearly named "rejected." names for inspection.
-    json kept = json::array();
-    for (const fs::path& p : files.all()) {
-      std::error_code ec;
-      if (c.solver.keep_partial) {
-        const fs::path rejected = dir / ("rejected." + p.filename().string());
-        fs::rename(p, rejected, ec);
-        if (!ec) kept.push_back(rejected.string());
-      } else {
-        fs::remove(p, ec);
-      }
-    }
-    report["files_written"] = kept;
-    throw SolverError("spaceframe: " + v.problem);
-  }
+  if (!v.problem.empty()) reject_files(c, files, v.problem, report);
   long accepted = 0;
   for (const auto& cond : v.fabrication.conditions) accepted += cond.allowed ? cond.count : 0;
   char line[400];

@@ -1,10 +1,9 @@
 // facet.spaceframe: dual-layer space frames with planar faces (Chapter 5) over facet_spaceframe.
 #include "common.h"
 #include "facet/core/errors.h"
-#include "facet/core/metrics.h"
 #include "facet/core/stats.h"
+#include "facet/spaceframe/report.h"
 #include "facet/spaceframe/spaceframe.h"
-#include "facet/vtpi/report_json.h"
 
 namespace facet::python {
 
@@ -47,6 +46,7 @@ void bind_spaceframe(py::module_& m) {
       "spaceframe",
       [](const Mesh& mesh, double offset, const std::string& boundary, double w_pos, double w_norm,
          double w_off, double w_fair, double w_smo, double merge_distance, double tolerance,
+         double node_diameter, double strut_diameter, double length_tolerance,
          const py::object& progress) {
         spaceframe::SpaceFrameOptions o;
         if (!(offset > 0)) throw InputError("spaceframe: offset must be > 0");
@@ -74,42 +74,37 @@ void bind_spaceframe(py::module_& m) {
         f.struts = rows(struts);
         f.plane_normals = rows(r.plane_normals);
         f.plane_offsets = py::array_t<double>(static_cast<py::ssize_t>(r.plane_offsets.size()), r.plane_offsets.data());
-        // The dual faces' planarity, measured from the node coordinates (independent of the solver).
-        std::vector<double> face_planarity;
-        for (const auto& face : r.dual.faces) {
-          std::vector<Vec3> c;
-          for (int id : face) c.push_back(r.dual.points[id]);
-          face_planarity.push_back(polygon_planarity(c));
-        }
+        // The same figures as the CLI's --report (the library builds them); the CLI adds the
+        // input's path, the files written and their verification.
+        spaceframe::CuttingOptions cut;
+        cut.node_diameter = node_diameter;
+        cut.strut_diameter = strut_diameter;
+        cut.length_tolerance = length_tolerance;
+        const spaceframe::CuttingList cuts =
+            spaceframe::cutting_list(mesh.mesh, r.dual.points, r.dual.faces, r.struts, cut);
         json j;
         j["input"] = {{"stats", to_json(compute_mesh_stats(mesh.mesh))}};
-        j["options"] = {{"offset", offset}, {"boundary", boundary}, {"w_pos", w_pos}, {"w_norm", w_norm},
-                        {"w_off", w_off}, {"w_fair", w_fair}, {"w_smo", w_smo},
-                        {"merge_distance", merge_distance}, {"planarity_tolerance", tolerance}};
-        j["solver"] = vtpi::to_json(r.solve);
-        j["nodes"] = r.dual.points.size();
-        j["dual_faces"] = r.dual.faces.size();
-        j["struts"] = r.struts.size();
-        j["merged_nodes"] = r.merged_nodes;
-        j["close_pairs"] = r.close_pairs.size();
-        j["separation_rounds"] = r.separation_rounds;
-        j["inter_layer_pairs_last"] = r.separation_pairs_last;
-        j["quality"] = {{"dual_planarity", to_json(summarize(face_planarity))}};
+        j.update(spaceframe::report_json(r, o, cut, cuts));
         j["status"] = "ok";
         f.report = to_python(j);
         return f;
       },
       py::arg("mesh"), py::arg("offset"), py::arg("boundary") = "closed", py::arg("w_pos") = 1.0,
       py::arg("w_norm") = 0.1, py::arg("w_off") = 1.0, py::arg("w_fair") = 0.1, py::arg("w_smo") = 0.1,
-      py::arg("merge_distance") = 0.0, py::arg("tolerance") = 1e-9, py::arg("progress") = py::none(),
+      py::arg("merge_distance") = 0.0, py::arg("tolerance") = 1e-9, py::arg("node_diameter") = 0.0,
+      py::arg("strut_diameter") = 0.0, py::arg("length_tolerance") = 0.0, py::arg("progress") = py::none(),
       R"doc(Dual-layer space frame with planar faces (Chapter 5), like `facet spaceframe`.
 
   mesh: the primal layer, a triangle mesh. offset: preferred layer distance H (input units, > 0).
   boundary: "closed" (dual faces of the boundary vertices too) or "open" (the dissertation's layer).
   w_pos, w_norm, w_off, w_fair, w_smo: energy weights (unit-box frame).
-  merge_distance: adjacent dual nodes closer than this (input units) are merged (0: off).
+  merge_distance: adjacent dual nodes closer than this (input units) are merged (0: the
+  default threshold, 0.01 x the mean primal edge, as the CLI's --merge-close 0).
   tolerance: largest k-gon planarity accepted for the dual faces.
-Returns a SpaceFrame (arrays of nodes, faces, struts, planes, and the report).)doc");
+  node_diameter, strut_diameter, length_tolerance: part sizes of the cutting list (input units;
+  0: none), as the CLI's options of those names.
+Returns a SpaceFrame (arrays of nodes, faces, struts, planes, and the report: the same dict as
+the CLI's --report but for the input's path, the files written and their verification).)doc");
 }
 
 }  // namespace facet::python

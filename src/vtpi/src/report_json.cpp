@@ -27,6 +27,11 @@ json to_json(const SolveResult& s) {
   return j;
 }
 
+json to_json(const EnergyWeights& w) {
+  return {{"w_pos", w.pos}, {"w_norm", w.norm}, {"w_off", w.off}, {"w_fair", w.fair},
+          {"w_smo", w.smo}, {"w_vec", w.vec}, {"w_len", w.len}};
+}
+
 bool judge_outcome(const SolveResult& solve, double worst, double tolerance, const char* what,
                    std::string& status) {
   if (!solve.success) {
