@@ -131,26 +131,17 @@ int run_planarize(PlanarizeCli& c, json& report) {
   PolyMesh mesh = read_mesh(c.input, &info);
   report["input"] = input_json(c.input, mesh, info);
   const double t_read = clock.seconds();
-  json opts;
-  opts["weights"] = c.weights;
-  opts["w_pos"] = o.weights.pos;
-  opts["w_vec"] = o.weights.vec;
-  opts["w_len"] = o.weights.len;
-  opts["weight_high"] = planar::kWeightHigh;
-  opts["weight_low"] = planar::kWeightLow;
-  opts["w_norm"] = o.weights.norm;
-  opts["normals"] = c.normals;
-  opts["fix_boundary"] = o.fix_boundary;
-  opts["fix_file"] = c.fix_file;
-  opts["fixed_ids_given"] = o.fixed_vertices.size();
-  opts["vertex_weights_file"] = c.weights_file;
-  opts["closeness"] = o.w_close;
-  opts["closeness_rounds"] = o.closeness_rounds;
-  opts["planarity_tolerance"] = o.planarity_tolerance;
-  opts["warm_start_sweeps"] = o.warm_start_sweeps;
-  opts["proximal_rounds"] = o.proximal_rounds;
-  opts["proximal_weight"] = o.proximal_weight;
-  opts["solver"] = c.solver.to_json();
+  const json opts = {{"weights", c.weights}, {"w_pos", o.weights.pos}, {"w_vec", o.weights.vec},
+                     {"w_len", o.weights.len}, {"weight_high", planar::kWeightHigh},
+                     {"weight_low", planar::kWeightLow}, {"w_norm", o.weights.norm},
+                     {"normals", c.normals}, {"fix_boundary", o.fix_boundary},
+                     {"fix_file", c.fix_file}, {"fixed_ids_given", o.fixed_vertices.size()},
+                     {"vertex_weights_file", c.weights_file}, {"closeness", o.w_close},
+                     {"closeness_rounds", o.closeness_rounds},
+                     {"planarity_tolerance", o.planarity_tolerance},
+                     {"warm_start_sweeps", o.warm_start_sweeps},
+                     {"proximal_rounds", o.proximal_rounds}, {"proximal_weight", o.proximal_weight},
+                     {"solver", c.solver.to_json()}};
   report["options"] = opts;
 
   planar::PlanarizeResult r = planar::planarize(mesh, o, progress);
@@ -309,6 +300,27 @@ void allow_dual_defects(FabricationReport& f, bool allow) {
     if (cond.name == "simple_faces" || cond.name == "no_self_intersections") cond.allowed = allow;
 }
 
+json dualize_options_json(const DualizeCli& c, const planar::DualizeOptions& o) {
+  json opts = {{"method", c.method}};
+  opts.update(vtpi::to_json(o.weights));
+  opts.update(json{{"offset", o.offset},
+                   {"retry_fairing", o.retry_fairing},
+                   {"retry_normals", o.retry_normals},
+                   {"planarity_tolerance", o.planarity_tolerance},
+                   {"tpi_singular_ratio", o.tpi_singular_ratio},
+                   {"count_self_intersections", o.count_self_intersections},
+                   {"repair_rounds", o.repair_rounds},
+                   {"repair_star_margin", o.repair_star_margin},
+                   {"repair_fairing", o.repair_fairing},
+                   {"repair_normals", o.repair_normals},
+                   {"repair_growth", o.repair_growth},
+                   {"repair_rings", o.repair_rings},
+                   {"allow_self_intersections", c.allow_self_intersections},
+                   {"boundary", "closed by boundary-edge points and corner points (docs/planar.md)"}});
+  if (o.method == planar::DualMethod::Vtpi) opts["solver"] = c.solver.to_json();
+  return opts;
+}
+
 int run_dualize(DualizeCli& c, json& report) {
   cli::check_outputs({c.output, c.ply}, {}, c.input);
   Progress progress = cli::stderr_progress("dualize", c.common);
@@ -325,64 +337,19 @@ int run_dualize(DualizeCli& c, json& report) {
   MeshReadInfo info;
   PolyMesh mesh = read_mesh(c.input, &info);
   report["input"] = input_json(c.input, mesh, info);
-  json opts;
-  opts["method"] = c.method;
-  opts["w_pos"] = o.weights.pos;
-  opts["w_norm"] = o.weights.norm;
-  opts["w_off"] = o.weights.off;
-  opts["offset"] = o.offset;
-  opts["w_fair"] = o.weights.fair;
-  opts["w_smo"] = o.weights.smo;
-  opts["w_vec"] = o.weights.vec;
-  opts["w_len"] = o.weights.len;
-  opts["retry_fairing"] = o.retry_fairing;
-  opts["retry_normals"] = o.retry_normals;
-  opts["planarity_tolerance"] = o.planarity_tolerance;
-  opts["tpi_singular_ratio"] = o.tpi_singular_ratio;
-  opts["count_self_intersections"] = o.count_self_intersections;
-  opts["repair_rounds"] = o.repair_rounds;
-  opts["repair_star_margin"] = o.repair_star_margin;
-  opts["repair_fairing"] = o.repair_fairing;
-  opts["repair_normals"] = o.repair_normals;
-  opts["repair_growth"] = o.repair_growth;
-  opts["repair_rings"] = o.repair_rings;
-  opts["allow_self_intersections"] = c.allow_self_intersections;
-  opts["boundary"] = "closed by boundary-edge points and corner points (docs/planar.md)";
-  if (o.method == planar::DualMethod::Vtpi) opts["solver"] = c.solver.to_json();
-  report["options"] = opts;
+  report["options"] = dualize_options_json(c, o);
   json t;
   t["read"] = clock.seconds();
 
   planar::DualizeResult r = planar::dualize(mesh, o, progress);
   allow_dual_defects(r.fabrication, c.allow_self_intersections);
   if (o.count_self_intersections) report["fabrication"] = dualize_fabrication_json(r);
-  json q;
-  q["after"] = to_json(r.after);
-  q["self_intersecting_face_pairs"] = r.self_intersecting_pairs;
-  q["non_simple_faces"] = r.non_simple_faces;
-  json out;
-  out["face_points"] = r.face_points;
-  out["boundary_edge_points"] = r.edge_points;
-  out["corner_points"] = r.corner_points;
-  out["stats"] = to_json(compute_mesh_stats(r.mesh));
-  report["output"] = out;
-  if (o.method == planar::DualMethod::Tpi) {
-    report["tpi"] = {{"singular_faces", r.singular_faces}, {"first_singular_face", r.first_singular_face}};
-  } else {
-    report["solver"] = vtpi::to_json(r.solve);
-    report["solver"]["solves"] = r.solves;
-    report["solver"]["iterations_total"] = r.iterations;
-    report["solver"]["w_fair_used"] = r.w_fair_used;
-    report["solver"]["w_norm_used"] = r.w_norm_used;
-    for (const auto& [name, value] : r.ipopt_options) report["solver"]["ipopt_options"][name] = value;
-    if (!r.first_failure.empty()) report["solver"]["first_solve_failed"] = r.first_failure;
-    for (const auto& [name, value] : r.energies) report["energies"][name] = value;
-  }
-  report["normalization_scale"] = r.normalization_scale;
-  t["setup"] = r.seconds_setup;
-  t["optimizer"] = r.seconds_optimizer;
-  t["function_evaluation"] = r.seconds_function;
-  t["self_intersections"] = r.seconds_self_intersections;
+  // The result's figures as the library states them (the Python API's report holds the same).
+  const json figures = planar::result_json(r, o.method);
+  json q = figures["quality"];
+  t.update(figures["times"]);
+  for (const char* key : {"output", "tpi", "solver", "energies", "normalization_scale"})
+    if (figures.contains(key)) report[key] = figures[key];
   auto store = [&] {
     report["quality"] = q;
     report["times"] = t;
@@ -473,36 +440,31 @@ void register_dualize(CLI::App& app) {
   sub->add_option("--w-smo", c->o.weights.smo, "E_smo weight (normal variation over the 1-ring)")->capture_default_str();
   sub->add_option("--w-vec", c->o.weights.vec, "E_vec weight over dual edges")->capture_default_str();
   sub->add_option("--w-len", c->o.weights.len, "E_len weight over dual edges")->capture_default_str();
-  sub->add_option("--retry-fairing", c->o.retry_fairing,
-                  "If Ipopt fails (not by a cap), solve again with this w_fair (0: no retry)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--retry-normals", c->o.retry_normals,
-                  "If that fails too, solve again with this w_norm (0: no retry)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--planarity-tol", c->o.planarity_tolerance, "Largest k-gon planarity accepted")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--tpi-singular", c->o.tpi_singular_ratio,
-                  "TPI: sigma_min/sigma_max of N below which a face is singular")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+  // Non-negative options shown with their defaults.
+  const auto non_negative = [sub](const char* name, auto& value, const char* help) {
+    sub->add_option(name, value, help)->capture_default_str()->check(CLI::NonNegativeNumber);
+  };
+  const auto positive = [sub](const char* name, auto& value, const char* help) {
+    sub->add_option(name, value, help)->capture_default_str()->check(CLI::PositiveNumber);
+  };
+  non_negative("--retry-fairing", c->o.retry_fairing,
+               "If Ipopt fails (not by a cap), solve again with this w_fair (0: no retry)");
+  non_negative("--retry-normals", c->o.retry_normals, "If that fails too, solve again with this w_norm (0: no retry)");
+  positive("--planarity-tol", c->o.planarity_tolerance, "Largest k-gon planarity accepted");
+  positive("--tpi-singular", c->o.tpi_singular_ratio, "TPI: sigma_min/sigma_max of N below which a face is singular");
   sub->add_flag("--no-self-intersections", c->no_self_intersections,
                 "Skip the self-intersection test (and so the repair and the fabrication check)");
-  sub->add_option("--repair-rounds", c->o.repair_rounds,
-                  "Re-solves with E_fair/E_norm raised around non-simple or intersecting dual faces (0: off)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--repair-star-margin", c->o.repair_star_margin,
-                  "Repair: each fan triangle of a repaired face keeps at least this fraction of its preferred area")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--repair-fairing", c->o.repair_fairing,
-                  "Local E_fair weight added in the first repair round (x --repair-growth per round)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--repair-normals", c->o.repair_normals,
-                  "Local E_norm weight added in the first repair round (x --repair-growth per round)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--repair-growth", c->o.repair_growth, "Factor on the local weights per repair round")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--repair-rings", c->o.repair_rings,
-                  "Rings of input vertices around an offending dual face whose weights are raised")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  non_negative("--repair-rounds", c->o.repair_rounds,
+               "Re-solves with E_fair/E_norm raised around non-simple or intersecting dual faces (0: off)");
+  non_negative("--repair-star-margin", c->o.repair_star_margin,
+               "Repair: each fan triangle of a repaired face keeps at least this fraction of its preferred area");
+  non_negative("--repair-fairing", c->o.repair_fairing,
+               "Local E_fair weight added in the first repair round (x --repair-growth per round)");
+  non_negative("--repair-normals", c->o.repair_normals,
+               "Local E_norm weight added in the first repair round (x --repair-growth per round)");
+  positive("--repair-growth", c->o.repair_growth, "Factor on the local weights per repair round");
+  non_negative("--repair-rings", c->o.repair_rings,
+               "Rings of input vertices around an offending dual face whose weights are raised");
   sub->add_flag("--allow-self-intersections", c->allow_self_intersections,
                 "Accept non-simple and intersecting dual faces knowingly (exit 0, counted in the summary)");
   sub->add_option("--ply", c->ply, "Also write a PLY with per-face planarity");
