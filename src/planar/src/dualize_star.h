@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "facet/vtpi/engine.h"
+#include "facet/vtpi/terms.h"
 
 namespace facet::planar::detail {
 
@@ -13,27 +14,23 @@ namespace facet::planar::detail {
 ///   g = d . ((x_a - c) x (x_b - c)) >= lower,
 /// i.e. every fan triangle (c, x_a, x_b) projected along d is positively oriented. A polygon
 /// whose fan triangles are all positive and wind once around c is simple (star-shaped from c).
-class StarFaceConstraints : public vtpi::ConstraintBlock {
+struct StarFaceRow {
+  int a = 0, b = 0;                   ///< point ids
+  std::array<double, 3> centre{}, direction{};
+  double lower = 0;
+};
+class StarFaceConstraints : public vtpi::RowConstraints<StarFaceRow> {
  public:
-  struct Row {
-    int a = 0, b = 0;                   ///< point ids
-    std::array<double, 3> centre{}, direction{};
-    double lower = 0;
-  };
+  using Row = StarFaceRow;
   StarFaceConstraints(vtpi::Layout layout, std::vector<Row> rows)
-      : l_(layout), rows_(std::move(rows)) {}
+      : RowConstraints(layout, std::move(rows), 0.0, vtpi::Problem::inf) {}
   std::string name() const override { return "star_faces"; }
-  int rows() const override { return static_cast<int>(rows_.size()); }
-  void bounds(double* lower, double* upper) const override;
+  void bounds(double* lower, double* upper) const override;  ///< [Row::lower, inf)
   void eval(const double* x, double* g) const override;
   void jacobian_pattern(std::vector<vtpi::Entry>& out) const override;
   void jacobian_values(const double* x, double* values) const override;
   void hessian_pattern(std::vector<vtpi::Entry>& out) const override;
   void hessian_values(const double* x, const double* lambda, double* values) const override;
-
- private:
-  vtpi::Layout l_;
-  std::vector<Row> rows_;
 };
 
 }  // namespace facet::planar::detail

@@ -9,17 +9,11 @@ namespace facet::spaceframe {
 using namespace facet::vtpi;
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 Entry lower_entry(int a, int b) { return a >= b ? Entry{a, b} : Entry{b, a}; }
 
 }  // namespace
 
 // ---------------------------------------------------------------- vertex intersection
-
-void VertexIntersectionConstraints::bounds(double* lower, double* upper) const {
-  std::fill(lower, lower + rows(), clearance_);
-  std::fill(upper, upper + rows(), kInf);
-}
 
 void VertexIntersectionConstraints::eval(const double* x, double* g) const {
   for (int r = 0; r < rows(); ++r) {
@@ -42,17 +36,12 @@ void VertexIntersectionConstraints::jacobian_values(const double*, double* v) co
 
 // ---------------------------------------------------------------- face intersection
 
-void FaceIntersectionConstraints::bounds(double* lower, double* upper) const {
-  std::fill(lower, lower + rows(), clearance_);
-  std::fill(upper, upper + rows(), kInf);
-}
-
 void FaceIntersectionConstraints::eval(const double* x, double* g) const {
-  for (int r = 0; r < rows(); ++r) g[r] = x[l_.offset(planes_[r])];
+  for (int r = 0; r < rows(); ++r) g[r] = x[l_.offset(rows_[r])];
 }
 
 void FaceIntersectionConstraints::jacobian_pattern(std::vector<Entry>& out) const {
-  for (int r = 0; r < rows(); ++r) out.push_back({r, l_.offset(planes_[r])});
+  for (int r = 0; r < rows(); ++r) out.push_back({r, l_.offset(rows_[r])});
 }
 
 void FaceIntersectionConstraints::jacobian_values(const double*, double* v) const {
@@ -69,11 +58,6 @@ double edge_intersection_value(const std::array<double, 3>& a, const std::array<
   // d . (u x w)
   return d[0] * (u[1] * w[2] - u[2] * w[1]) + d[1] * (u[2] * w[0] - u[0] * w[2]) +
          d[2] * (u[0] * w[1] - u[1] * w[0]);
-}
-
-void EdgeIntersectionConstraints::bounds(double* lower, double* upper) const {
-  std::fill(lower, lower + rows(), -kInf);
-  std::fill(upper, upper + rows(), 0.0);
 }
 
 void EdgeIntersectionConstraints::eval(const double* x, double* g) const {
@@ -142,11 +126,6 @@ void EdgeIntersectionConstraints::hessian_values(const double*, const double* la
 }
 
 // ---------------------------------------------------------------- separation
-
-void PlaneSideConstraints::bounds(double* lower, double* upper) const {
-  std::fill(lower, lower + rows(), margin_);
-  std::fill(upper, upper + rows(), kInf);
-}
 
 void PlaneSideConstraints::eval(const double* x, double* g) const {
   for (int r = 0; r < rows(); ++r) {

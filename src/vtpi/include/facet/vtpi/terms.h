@@ -1,5 +1,6 @@
 #pragma once
 // The energy terms of Section 3.2 and the constraint blocks of Eq. 3.4/3.5, as engine blocks.
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -146,35 +147,38 @@ class TangentPlaneTerm : public EnergyTerm {
   std::vector<Row> rows_;
 };
 
-/// E_norm = sum_i |n_i - nhat_i|^2.
-class NormalTerm : public EnergyTerm {
+/// The common part of the terms pulling each plane's parameters towards preferred values.
+template <class Value>
+class PreferredPlaneTerm : public EnergyTerm {
  public:
-  NormalTerm(Layout layout, std::vector<std::array<double, 3>> preferred)
+  PreferredPlaneTerm(Layout layout, std::vector<Value> preferred)
       : l_(layout), pref_(std::move(preferred)) {}
+
+ protected:
+  Layout l_;
+  std::vector<Value> pref_;  ///< one per plane
+};
+
+/// E_norm = sum_i |n_i - nhat_i|^2.
+class NormalTerm : public PreferredPlaneTerm<std::array<double, 3>> {
+ public:
+  using PreferredPlaneTerm::PreferredPlaneTerm;
   std::string name() const override { return "normal"; }
   double value(const double* x) const override;
   void add_gradient(const double* x, double factor, double* grad) const override;
   void hessian_pattern(std::vector<Entry>& out) const override;
   void hessian_values(const double* x, double factor, double* values) const override;
-
- private:
-  Layout l_;
-  std::vector<std::array<double, 3>> pref_;
 };
 
 /// E_off = sum_i (h_i - hhat_i)^2.
-class OffsetTerm : public EnergyTerm {
+class OffsetTerm : public PreferredPlaneTerm<double> {
  public:
-  OffsetTerm(Layout layout, std::vector<double> preferred) : l_(layout), pref_(std::move(preferred)) {}
+  using PreferredPlaneTerm::PreferredPlaneTerm;
   std::string name() const override { return "offset"; }
   double value(const double* x) const override;
   void add_gradient(const double* x, double factor, double* grad) const override;
   void hessian_pattern(std::vector<Entry>& out) const override;
   void hessian_values(const double* x, double factor, double* values) const override;
-
- private:
-  Layout l_;
-  std::vector<double> pref_;
 };
 
 /// E_smo = sum_i 1/|N1(i)| sum_{k in N1(i)} (1 - n_i^T n_k).
@@ -215,6 +219,36 @@ class EdgeLengthTerm : public EnergyTerm {
  private:
   Layout l_;
   std::vector<Pair> pairs_;
+};
+
+/// The common part of a constraint block of rows of one kind (Chapter 5's inter-layer rows,
+/// dualize's star rows): the layout, the rows and, unless a block overrides bounds(), the same
+/// bounds [lower, upper] for every row.
+template <class Row>
+class RowConstraints : public ConstraintBlock {
+ public:
+  RowConstraints(Layout layout, std::vector<Row> rows, double lower, double upper)
+      : l_(layout), rows_(std::move(rows)), lower_(lower), upper_(upper) {}
+  int rows() const override { return static_cast<int>(rows_.size()); }
+  void bounds(double* lower, double* upper) const override {
+    std::fill(lower, lower + rows(), lower_);
+    std::fill(upper, upper + rows(), upper_);
+  }
+  const std::vector<Row>& row_data() const { return rows_; }
+
+ protected:
+  Layout l_;
+  std::vector<Row> rows_;
+  double lower_, upper_;
+};
+
+/// A RowConstraints block whose rows are linear in the variables (no Hessian).
+template <class Row>
+class LinearRowConstraints : public RowConstraints<Row> {
+ public:
+  using RowConstraints<Row>::RowConstraints;
+  void hessian_pattern(std::vector<Entry>&) const override {}
+  void hessian_values(const double*, const double*, double*) const override {}
 };
 
 }  // namespace facet::vtpi
