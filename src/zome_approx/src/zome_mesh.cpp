@@ -86,6 +86,22 @@ zome::ZomeModel ZomeMesh::to_model(const zome::Similarity& transform) const {
   return out;
 }
 
+namespace {
+
+/// A slot for a new element: the last freed one, else a new one at the end.
+template <class T>
+int allocate(std::vector<T>& elements, std::vector<int>& free_list) {
+  if (free_list.empty()) {
+    elements.emplace_back();
+    return int(elements.size()) - 1;
+  }
+  const int id = free_list.back();
+  free_list.pop_back();
+  return id;
+}
+
+}  // namespace
+
 void ZomeMesh::reserve(std::size_t nodes_cap, std::size_t faces_cap) {
   nodes.reserve(nodes_cap);
   faces.reserve(faces_cap);
@@ -94,14 +110,7 @@ void ZomeMesh::reserve(std::size_t nodes_cap, std::size_t faces_cap) {
 }
 
 int ZomeMesh::add_node(const ZVec& z) {
-  int id;
-  if (!free_nodes_.empty()) {
-    id = free_nodes_.back();
-    free_nodes_.pop_back();
-  } else {
-    id = int(nodes.size());
-    nodes.emplace_back();
-  }
+  const int id = allocate(nodes, free_nodes_);
   ZNode& n = nodes[id];
   n.z = z;
   const auto d = z.to_double();
@@ -124,14 +133,7 @@ void ZomeMesh::remove_node(int id) {
 }
 
 int ZomeMesh::add_face(const int* v, int count) {
-  int id;
-  if (!free_faces_.empty()) {
-    id = free_faces_.back();
-    free_faces_.pop_back();
-  } else {
-    id = int(faces.size());
-    faces.emplace_back();
-  }
+  const int id = allocate(faces, free_faces_);
   ZFace& f = faces[id];
   f.n = count;
   f.alive = true;
