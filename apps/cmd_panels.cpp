@@ -203,20 +203,22 @@ int run_panels(const PanelsOptions& o, json& report) {
   return conclude_fabrication(fab, outputs, o.keep_partial, o.input, o.common, report);
 }
 
+constexpr const char* kPanelsFooter =
+    "Every face is laid flat in its own plane, seen from the front (the side its normal points\n"
+    "to), turned so that its smallest enclosing rectangle (the stock sheet) is axis-aligned.\n"
+    "Faces must be planar (--planarity-tol, relative to the bounding-box diagonal; else exit 1 and\n"
+    "nothing written, unless --allow-nonplanar or --keep-partial).\n"
+    "Examples:\n"
+    "  facet planarize roof.obj -o roof_planar.obj\n"
+    "  facet panels roof_planar.obj --csv panels.csv --edges edges.csv --outlines cut.dxf\n"
+    "  facet panels roof_planar.obj --outlines cut.svg --spacing 20 --sheet-width 3000\n"
+    "  facet panels roof_planar.obj --units mm --sheet 2500x1250 --kerf 3 --outlines cut.dxf --csv panels.csv";
+
 void register_panels(CLI::App& app) {
   auto o = std::make_shared<PanelsOptions>();
   auto* sub = app.add_subcommand(
       "panels", "Panel schedule of a planar-panel mesh: flat outlines (SVG/DXF), stock rectangles, angles, folds");
-  sub->footer(
-      "Every face is laid flat in its own plane, seen from the front (the side its normal points\n"
-      "to), turned so that its smallest enclosing rectangle (the stock sheet) is axis-aligned.\n"
-      "Faces must be planar (--planarity-tol, relative to the bounding-box diagonal; else exit 1 and\n"
-      "nothing written, unless --allow-nonplanar or --keep-partial).\n"
-      "Examples:\n"
-      "  facet planarize roof.obj -o roof_planar.obj\n"
-      "  facet panels roof_planar.obj --csv panels.csv --edges edges.csv --outlines cut.dxf\n"
-      "  facet panels roof_planar.obj --outlines cut.svg --spacing 20 --sheet-width 3000\n"
-      "  facet panels roof_planar.obj --units mm --sheet 2500x1250 --kerf 3 --outlines cut.dxf --csv panels.csv");
+  sub->footer(kPanelsFooter);
   sub->add_option("mesh", o->input, "Mesh with planar faces (OBJ, OFF, PLY, STL)")->required();
   sub->add_option("--csv", o->csv, "Panel schedule: one row per face (area, edges, angles, rectangle, frame)");
   sub->add_option("--edges", o->edges, "Edge schedule: one row per edge (length, faces, fold angle)");

@@ -202,28 +202,21 @@ int run_pointfold(const PointfoldOptions& o, json& report) {
     singletons += d.singleton;
     largest = std::max(largest, d.elements.size());
   }
-  report["result"] = {{"elements", result.elements.size()},
-                      {"unique_dies", result.dies.size()},
-                      {"singleton_dies", singletons},
-                      {"custom_dies", custom},
-                      {"largest_die", largest},
-                      {"rationalization_gain", result.gain},
-                      {"empty_validity_volumes", result.empty_volumes},
+  report["result"] = {{"elements", result.elements.size()}, {"unique_dies", result.dies.size()},
+                      {"singleton_dies", singletons}, {"custom_dies", custom}, {"largest_die", largest},
+                      {"rationalization_gain", result.gain}, {"empty_validity_volumes", result.empty_volumes},
                       {"phase_one_levels", result.phase_one_levels},
                       {"deepest_octree_level", result.deepest_level},
                       {"peak_associations", result.peak_associations},
-                      {"greedy_rounds", result.greedy_rounds},
-                      {"leftover_dies", result.leftover_dies},
+                      {"greedy_rounds", result.greedy_rounds}, {"leftover_dies", result.leftover_dies},
                       {"dissolved_dies", result.dissolved_dies},
                       {"prism_geometries", result.prism_geometries},
                       {"geometry_cache_generations", result.cache_generations},
                       {"geometry_cache_peak_entries", result.peak_cache_entries},
                       {"resident_mib_after_phase_one", result.resident_mib_after_phase_one},
-                      {"cells_visited", result.cells_visited},
-                      {"phase_two_expansions", result.expansions},
+                      {"cells_visited", result.cells_visited}, {"phase_two_expansions", result.expansions},
                       {"octant_tests", result.octant_tests},
-                      {"candidate_trihedra", result.candidate_trihedra},
-                      {"p3p_solves", result.p3p_solves}};
+                      {"candidate_trihedra", result.candidate_trihedra}, {"p3p_solves", result.p3p_solves}};
   json rounds = json::array();
   for (const auto& r : result.rounds)
     rounds.push_back({{"covered", r.covered}, {"cells_visited", r.cells_visited}, {"expansions", r.expansions},
