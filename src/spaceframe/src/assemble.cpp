@@ -11,46 +11,28 @@ namespace facet::spaceframe::internal {
 
 using namespace facet::vtpi;
 
-Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
-                   const SpaceFrameOptions& o, double H, double clearance,
-                   const std::vector<double>* start, const std::vector<int>* prev_cls,
-                   const std::vector<char>* edge_mask, const Separation* sep) {
-  Assembled a;
-  const int total = npts + g.extra;
-  const Layout l{total, g.nv, 0};
-  Problem& prob = a.prob;
-  prob.allocate(l);
-  const int n_nodes = g.nf + g.extra;
-  auto pt = [&](int j) { return g.point_of(cls, npts, j); };
-  // Preferred node positions: centroids offset by H along the triangle normal (averaged per
-  // class); boundary edge nodes: edge midpoint + H x edge normal (the mean of the two vertex
-  // normals); corner nodes: vertex + H x vertex normal.
-  std::vector<Vec3> pref(total, Vec3::Zero());
-  std::vector<int> count(total, 0);
-  std::set<std::pair<int, int>> inc_set;
-  for (int j = 0; j < n_nodes; ++j) {
-    Vec3 q;
-    if (j < g.nf) {
-      q = g.c[j] + H * g.m[j];
-    } else if (j < g.layout.corner_id(0)) {
-      const auto& e = g.layout.edge_nodes[j - g.nf];
-      q = 0.5 * (g.p[e[0]] + g.p[e[1]]) + H * (g.vn[e[0]] + g.vn[e[1]]).normalized();
-    } else {
-      const int v = g.layout.corner_nodes[j - g.layout.corner_id(0)];
-      q = g.p[v] + H * g.vn[v];
-    }
-    pref[pt(j)] += q;
-    ++count[pt(j)];
-    for (int i : g.planes_of(j)) inc_set.insert({i, pt(j)});
-  }
-  for (int k = 0; k < total; ++k) pref[k] /= std::max(1, count[k]);
-  std::vector<Incidence> inc;
-  for (const auto& [i, k] : inc_set) inc.push_back({i, k}), a.row_keys.push_back({0, i, k});
-  for (int i = 0; i < g.nv; ++i) a.row_keys.push_back({1, i, 0});
-  std::vector<std::array<double, 3>> anchors(g.nv), normals(g.nv), pref_arr(total);
-  for (int i = 0; i < g.nv; ++i) anchors[i] = arr(g.p[i]), normals[i] = arr(g.vn[i]);
-  for (int k = 0; k < total; ++k) pref_arr[k] = arr(pref[k]);
+namespace {
 
+/// What the steps of one assembly share: the frame, the node classes, the problem being built.
+struct Assembly {
+  const Geometry& g;
+  const std::vector<int>& cls;
+  int npts;
+  Layout l;
+  Assembled& a;
+  int pt(int j) const { return g.point_of(cls, npts, j); }
+};
+
+
+/// The start point: the last solution `start` (node classes `prev_cls`, averaged per new class)
+/// or the preferred positions, the vertex normals and the offset H.
+void set_start(const Assembly& s, const std::vector<Vec3>& pref, const std::vector<int>& count,
+               double H, const std::vector<double>* start, const std::vector<int>* prev_cls) {
+  const Geometry& g = s.g;
+  const Layout& l = s.l;
+  Problem& prob = s.a.prob;
+  auto pt = [&s](int j) { return s.pt(j); };
+  const int total = l.points, n_nodes = g.nf + g.extra;
   if (start) {
     const int prev_npts = *std::max_element(prev_cls->begin(), prev_cls->end()) + 1;
     const Layout pl{prev_npts + g.extra, g.nv, 0};
@@ -72,8 +54,16 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
     }
   }
 
-  prob.add_constraint(std::make_shared<IntersectionConstraints>(l, std::move(inc), anchors));
-  prob.add_constraint(std::make_shared<UnitNormalConstraints>(l));
+}
+
+/// The Section 5.1 inequalities: vertex, face and edge families (the edge rows in `edge_mask`).
+void add_interlayer_rows(const Assembly& s, const SpaceFrameOptions& o, double clearance,
+                         const std::vector<char>* edge_mask) {
+  const Geometry& g = s.g;
+  const Layout& l = s.l;
+  Assembled& a = s.a;
+  Problem& prob = a.prob;
+  auto pt = [&s](int j) { return s.pt(j); };
   if (o.vertex_constraints) {
     // Each node in front of the plane of its triangle; a boundary edge node in front of its
     // edge's triangle; a corner node in front of the triangles of its two boundary edges (so
@@ -120,6 +110,16 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
     prob.add_constraint(a.edge);
   }
 
+}
+
+/// The outer loop's separation rows: plane sides and prism walls.
+void add_separation_rows(const Assembly& s, const SpaceFrameOptions& o, double H, const Separation* sep) {
+  const Geometry& g = s.g;
+  const Layout& l = s.l;
+  Assembled& a = s.a;
+  Problem& prob = a.prob;
+  const std::vector<int>& cls = s.cls;
+  auto pt = [&s](int j) { return s.pt(j); };
   if (sep && sep->rows() > 0) {
     const double margin = o.separation_margin * H;
     std::vector<PlaneSideConstraints::Row> side;
@@ -147,6 +147,17 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
     prob.add_constraint(a.front);
   }
 
+}
+
+/// The Section 3.2 energies with the options' weights.
+void add_terms(const Assembly& s, const SpaceFrameOptions& o, double H,
+               const std::vector<std::array<double, 3>>& pref_arr,
+               const std::vector<std::array<double, 3>>& normals) {
+  const Geometry& g = s.g;
+  const Layout& l = s.l;
+  Problem& prob = s.a.prob;
+  auto pt = [&s](int j) { return s.pt(j); };
+  const int total = l.points;
   prob.add_term(make_position_term(l, pref_arr), o.weights.pos);
   if (o.weights.norm != 0) prob.add_term(std::make_shared<NormalTerm>(l, normals), o.weights.norm);
   if (o.weights.off != 0) prob.add_term(std::make_shared<OffsetTerm>(l, std::vector<double>(g.nv, H)), o.weights.off);
@@ -166,6 +177,57 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
     prob.add_term(make_fairness_term(l, nb), o.weights.fair);
   }
   if (o.weights.smo != 0) prob.add_term(std::make_shared<SmoothnessTerm>(l, g.ring), o.weights.smo);
+}
+
+}  // namespace
+
+Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
+                   const SpaceFrameOptions& o, double H, double clearance,
+                   const std::vector<double>* start, const std::vector<int>* prev_cls,
+                   const std::vector<char>* edge_mask, const Separation* sep) {
+  Assembled a;
+  const int total = npts + g.extra;
+  const Layout l{total, g.nv, 0};
+  Problem& prob = a.prob;
+  prob.allocate(l);
+  const int n_nodes = g.nf + g.extra;
+  const Assembly step{g, cls, npts, l, a};
+  auto pt = [&step](int j) { return step.pt(j); };
+  // Preferred node positions: centroids offset by H along the triangle normal (averaged per
+  // class); boundary edge nodes: edge midpoint + H x edge normal (the mean of the two vertex
+  // normals); corner nodes: vertex + H x vertex normal.
+  std::vector<Vec3> pref(total, Vec3::Zero());
+  std::vector<int> count(total, 0);
+  std::set<std::pair<int, int>> inc_set;
+  for (int j = 0; j < n_nodes; ++j) {
+    Vec3 q;
+    if (j < g.nf) {
+      q = g.c[j] + H * g.m[j];
+    } else if (j < g.layout.corner_id(0)) {
+      const auto& e = g.layout.edge_nodes[j - g.nf];
+      q = 0.5 * (g.p[e[0]] + g.p[e[1]]) + H * (g.vn[e[0]] + g.vn[e[1]]).normalized();
+    } else {
+      const int v = g.layout.corner_nodes[j - g.layout.corner_id(0)];
+      q = g.p[v] + H * g.vn[v];
+    }
+    pref[pt(j)] += q;
+    ++count[pt(j)];
+    for (int i : g.planes_of(j)) inc_set.insert({i, pt(j)});
+  }
+  for (int k = 0; k < total; ++k) pref[k] /= std::max(1, count[k]);
+  std::vector<Incidence> inc;
+  for (const auto& [i, k] : inc_set) inc.push_back({i, k}), a.row_keys.push_back({0, i, k});
+  for (int i = 0; i < g.nv; ++i) a.row_keys.push_back({1, i, 0});
+  std::vector<std::array<double, 3>> anchors(g.nv), normals(g.nv), pref_arr(total);
+  for (int i = 0; i < g.nv; ++i) anchors[i] = arr(g.p[i]), normals[i] = arr(g.vn[i]);
+  for (int k = 0; k < total; ++k) pref_arr[k] = arr(pref[k]);
+
+  set_start(step, pref, count, H, start, prev_cls);
+  prob.add_constraint(std::make_shared<IntersectionConstraints>(l, std::move(inc), anchors));
+  prob.add_constraint(std::make_shared<UnitNormalConstraints>(l));
+  add_interlayer_rows(step, o, clearance, edge_mask);
+  add_separation_rows(step, o, H, sep);
+  add_terms(step, o, H, pref_arr, normals);
   return a;
 }
 

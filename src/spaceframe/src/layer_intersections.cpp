@@ -30,6 +30,38 @@ std::string at(const P3& p) {
   return buf;
 }
 
+/// The dual layer against itself (CGAL's self_intersections on the welded polygon mesh of the
+/// faces' triangles `face_tris`): each pair of dual faces (f < g) that intersect other than where
+/// they meet, once, with a point of the first triangle pair found.
+std::vector<std::tuple<int, int, P3>> dual_self_intersections(
+    const std::vector<P3>& wp, const std::vector<std::vector<std::array<int, 3>>>& face_tris) {
+  using SM = CGAL::Surface_mesh<P3>;
+  SM sm;
+  std::vector<SM::Vertex_index> vid;
+  for (const auto& p : wp) vid.push_back(sm.add_vertex(p));
+  std::vector<int> owner;
+  for (std::size_t f = 0; f < face_tris.size(); ++f) {
+    for (const auto& tr : face_tris[f]) {
+      if (CGAL::collinear(wp[tr[0]], wp[tr[1]], wp[tr[2]])) continue;
+      const SM::Face_index t = sm.add_face(vid[tr[0]], vid[tr[1]], vid[tr[2]]);
+      if (t == SM::null_face()) continue;
+      if (owner.size() <= t.idx()) owner.resize(t.idx() + 1, -1);
+      owner[t.idx()] = static_cast<int>(f);
+    }
+  }
+  std::vector<std::pair<SM::Face_index, SM::Face_index>> pairs;
+  CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs));
+  std::set<std::pair<int, int>> seen;
+  std::vector<std::tuple<int, int, P3>> out;
+  for (const auto& [s, t] : pairs) {
+    const int a = owner[s.idx()], b = owner[t.idx()];
+    if (a == b || a < 0 || b < 0) continue;
+    if (seen.insert({std::min(a, b), std::max(a, b)}).second)
+      out.emplace_back(a, b, sm.point(sm.target(sm.halfedge(s))));
+  }
+  return out;
+}
+
 }  // namespace
 
 LayerIntersections check_layer_intersections(const PolyMesh& primal, const PolygonSoup& dual,
@@ -51,8 +83,7 @@ LayerIntersections check_layer_intersections(const PolyMesh& primal, const Polyg
     if (inserted) wp.emplace_back(q[0], q[1], q[2]);
     wid[k] = it->second;
   }
-  // Dual faces as welded cycles without repeated consecutive points, fan-triangulated.
-  std::vector<std::vector<int>> cycles;
+  // Dual faces as welded cycles without repeated consecutive points, triangulated.
   std::vector<Tri> dtri;
   std::vector<int> dtri_face;
   std::vector<Vec3> wp_vec;  // the same points for the shared triangulation
@@ -76,7 +107,6 @@ LayerIntersections check_layer_intersections(const PolyMesh& primal, const Polyg
       dtri.emplace_back(a, b, d);
       dtri_face.push_back(static_cast<int>(f));
     }
-    cycles.push_back(std::move(c));
   }
   std::vector<P3> pv;
   for (auto v : primal.vertices()) {
@@ -148,31 +178,10 @@ LayerIntersections check_layer_intersections(const PolyMesh& primal, const Polyg
     return std::tie(p.kind, p.a, p.b) < std::tie(q.kind, q.a, q.b);
   });
 
-  // 3. The dual layer against itself (CGAL's self_intersections on the welded polygon mesh).
-  using SM = CGAL::Surface_mesh<P3>;
-  SM sm;
-  std::vector<SM::Vertex_index> vid;
-  for (const auto& p : wp) vid.push_back(sm.add_vertex(p));
-  std::vector<int> owner;
-  for (std::size_t f = 0; f < cycles.size(); ++f) {
-    for (const auto& tr : face_tris[f]) {
-      if (CGAL::collinear(wp[tr[0]], wp[tr[1]], wp[tr[2]])) continue;
-      const SM::Face_index t = sm.add_face(vid[tr[0]], vid[tr[1]], vid[tr[2]]);
-      if (t == SM::null_face()) continue;
-      if (owner.size() <= t.idx()) owner.resize(t.idx() + 1, -1);
-      owner[t.idx()] = static_cast<int>(f);
-    }
-  }
-  std::vector<std::pair<SM::Face_index, SM::Face_index>> pairs;
-  CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs));
-  std::set<std::pair<int, int>> self;
-  for (const auto& [s, t] : pairs) {
-    const int a = owner[s.idx()], b = owner[t.idx()];
-    if (a == b || a < 0 || b < 0) continue;
-    if (self.insert({std::min(a, b), std::max(a, b)}).second)
-      example(dual_name(a) + " x " + dual_name(b) + " (dual layer self-intersection) near " +
-              at(sm.point(sm.target(sm.halfedge(s)))));
-  }
+  // 3. The dual layer against itself.
+  const auto self = dual_self_intersections(wp, face_tris);
+  for (const auto& [f, g, point] : self)
+    example(dual_name(f) + " x " + dual_name(g) + " (dual layer self-intersection) near " + at(point));
   out.dual_self_pairs = static_cast<long>(self.size());
   return out;
 }
