@@ -30,7 +30,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # Warnings for our own code only.
 add_library(facet_warnings INTERFACE)
-target_compile_options(facet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+target_compile_options(facet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 
 # CGAL: use GMP/MPFR exact kernels, never the default rounding mode assertions in Release.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
