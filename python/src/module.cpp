@@ -18,17 +18,17 @@ Connectivity must be a manifold with consistent orientation (as for every facet 
 otherwise InputError says which faces were rejected.)doc")
       .def(py::init([](const py::object& V, const py::object& faces) { return mesh_from_arrays(V, faces); }),
            py::arg("V"), py::arg("faces"))
-      .def_property_readonly("V", [](const Mesh& m) { return vertices_array(m.mesh); },
+      .def_property_readonly("V", [](const Mesh& self) { return vertices_array(self.mesh); },
                              "Vertex coordinates, a new float64 (n, 3) array.")
-      .def_property_readonly("faces", [](const Mesh& m) { return faces_object(m.mesh); },
+      .def_property_readonly("faces", [](const Mesh& self) { return faces_object(self.mesh); },
                              "Faces: an int64 (m, k) array if every face has k corners, else a list of int64 arrays.")
-      .def_property_readonly("n_vertices", [](const Mesh& m) { return m.mesh.n_vertices(); })
-      .def_property_readonly("n_faces", [](const Mesh& m) { return m.mesh.n_faces(); })
-      .def("info", [](const Mesh& m) { return to_python(mesh_info_json(m.mesh)); },
+      .def_property_readonly("n_vertices", [](const Mesh& self) { return self.mesh.n_vertices(); })
+      .def_property_readonly("n_faces", [](const Mesh& self) { return self.mesh.n_faces(); })
+      .def("info", [](const Mesh& self) { return to_python(mesh_info_json(self.mesh)); },
            "The statistics of `facet info --json` as a dict (counts, face degrees, boundary loops, genus, ...).")
-      .def("__repr__", [](const Mesh& m) {
-        return "<facet.Mesh " + std::to_string(m.mesh.n_vertices()) + " vertices, " +
-               std::to_string(m.mesh.n_faces()) + " faces>";
+      .def("__repr__", [](const Mesh& self) {
+        return "<facet.Mesh " + std::to_string(self.mesh.n_vertices()) + " vertices, " +
+               std::to_string(self.mesh.n_faces()) + " faces>";
       });
 
   m.def("read", [](const std::string& path) {

@@ -58,8 +58,8 @@ INSTANTIATE_TEST_SUITE_P(Closed, ZomeApproxClosed,
                                            Case{"elk.off", 0, 300}, Case{"bunny.obj", 0, 400},
                                            Case{"anchor.off", 0, 1000},
                                            Case{"fertility_10k.off", 11.78, 0}),
-                         [](const auto& info) {
-                           std::string n = info.param.file;
+                         [](const auto& test_info) {
+                           std::string n = test_info.param.file;
                            return n.substr(0, n.find('.'));
                          });
 

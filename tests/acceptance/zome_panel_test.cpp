@@ -73,8 +73,8 @@ TEST_P(FreeMode, CompleteValidDiskPaneling) {
 
 INSTANTIATE_TEST_SUITE_P(Patches, FreeMode,
                          ::testing::Values("hemisphere.off", "patch-20.off", "nefertiti.off"),
-                         [](const auto& info) {
-                           std::string n = info.param;
+                         [](const auto& test_info) {
+                           std::string n = test_info.param;
                            for (char& c : n)
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return n;

@@ -489,8 +489,8 @@ TEST(Rationalize, LeftoverTrianglesShareNoSampledTrihedron) {
     const Vec3& n = vv.base.normal;
     const Vec3 ex = (vv.base.v[1] - vv.base.v[0]).normalized(), ey = n.cross(ex);
     for (int i = 0; i < 20000 && static_cast<int>(out.size()) < wanted; ++i) {
-      const double r = vv.centricity_radius * std::sqrt(u(rng)), phi = 2 * M_PI * u(rng);
-      const Vec3 a = vv.center + (vv.height + vv.tolerance * (2 * u(rng) - 1)) * n + r * (std::cos(phi) * ex + std::sin(phi) * ey);
+      const double radius = vv.centricity_radius * std::sqrt(u(rng)), phi = 2 * M_PI * u(rng);
+      const Vec3 a = vv.center + (vv.height + vv.tolerance * (2 * u(rng) - 1)) * n + radius * (std::cos(phi) * ex + std::sin(phi) * ey);
       if (vv.valid(a)) out.push_back(a);
     }
     return out;
