@@ -117,7 +117,9 @@ FoldRun run_and_verify(const std::string& file, const std::string& args, double 
     const auto c = face_corners(mesh, mesh.face_handle(static_cast<int>(e.face)));
     const auto base = pointfold::BaseTriangle::from_corners(c[0], c[1], c[2]);
     EXPECT_NEAR(base.normal.dot(e.apex - base.v[0]), e.height, 1e-9 * o.height) << "face " << e.face;
-    if (!isf) EXPECT_EQ(e.prescribed_height, o.height) << "face " << e.face;
+    if (!isf) {
+      EXPECT_EQ(e.prescribed_height, o.height) << "face " << e.face;
+    }
     if (isf) {
       const double angle = independent_draw_angle(base, e.apex) * 180 / M_PI;
       EXPECT_GE(angle, 20 - 1e-7) << "face " << e.face;

@@ -181,8 +181,8 @@ TEST_P(CurvedPatch, CompleteWithoutHoles) {
 
 INSTANTIATE_TEST_SUITE_P(Patches, CurvedPatch,
                          ::testing::Values("three_peaks.off", "patch-01.off", "hand_open.obj", "lion-head.off"),
-                         [](const auto& info) {
-                           std::string n = info.param;
+                         [](const auto& param_info) {
+                           std::string n = param_info.param;
                            for (char& c : n)
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return n;

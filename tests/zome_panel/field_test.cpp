@@ -57,8 +57,11 @@ TEST(GrowingField, OffCentreStartStillRegular) {
   for (auto v : m.vertices())
     if (!m.is_boundary(v) && m.point(v)[0] > 0.5 && start < 0) start = v.idx();
   const GrowingField f = harmonic_field(m, start);
-  for (auto v : m.vertices())
-    if (!m.is_boundary(v) && v.idx() != start) EXPECT_EQ(sign_changes(m, f, v), 2);
+  for (auto v : m.vertices()) {
+    if (!m.is_boundary(v) && v.idx() != start) {
+      EXPECT_EQ(sign_changes(m, f, v), 2);
+    }
+  }
 }
 
 TEST(RequireDisk, RefusesClosedAndAnnulus) {
