@@ -1,6 +1,6 @@
-// AugmentedCholesky (facet/vtpi/detail/augmented_cholesky.h): the primal Schur complement M = W + J^T D^-1 J of the
-// regularized KKT matrix, factorized by CHOLMOD's supernodal Cholesky (symbolic analysis once),
-// and the exact system met by iterative refinement.
+// AugmentedCholesky (facet/vtpi/detail/augmented_cholesky.h): the primal Schur complement
+// M = W + J^T D^-1 J of the regularized KKT matrix, factorized by CHOLMOD's supernodal Cholesky
+// (symbolic analysis once), and the exact system met by iterative refinement.
 #include "facet/vtpi/detail/augmented_cholesky.h"
 
 #include <Eigen/CholmodSupport>
@@ -35,9 +35,9 @@ bool AugmentedCholesky::analyze(const SpMat& K, int n) {
   lowerK_ = K;
   // J's entries per row, W's entries, the rows' diagonals.
   std::vector<std::vector<std::pair<int, int>>> rows(m_);  // per row: (column, K slot)
-  std::vector<std::pair<int, int>> w_entries;              // (K slot, flat (r, c) of W)
   std::vector<Eigen::Triplet<double>> pattern;
   row_diag_.assign(m_, -1);
+  w_slots_.clear();
   for (int c = 0; c < K.outerSize(); ++c) {
     for (int k = K.outerIndexPtr()[c]; k < K.outerIndexPtr()[c + 1]; ++k) {
       const int r = K.innerIndexPtr()[k];

@@ -1,16 +1,16 @@
 #pragma once
 // The KKT solver of the points-only Newton path (planarization, facet/vtpi/newton.h) by a
-// supernodal Cholesky (CHOLMOD, SuiteSparse; an engine internal, public for its tests). The regularized KKT matrix
-// K_D = [W, J^T; J, -D] with D > 0 diagonal is congruent to diag(M, -D) with the primal Schur
-// complement M = W + J^T D^-1 J, so K_D has the inertia of a minimizer (n positive, m negative
-// pivots) exactly when M is positive definite: one Cholesky of M factorizes the system and tests
-// the inertia. M has the pattern of W plus each constraint row's variable pairs (for the
-// coplanarity rows the pairs of one face's corners, which W's constraint curvature already
-// couples), 3 unknowns per point instead of 3 per point plus one per row, and it is SPD, so the
-// supernodal factorization runs on BLAS-3 kernels (both cores through OpenBLAS) without pivoting.
-// D is the KKT matrix's own -delta_c where that is larger, else a small multiple of the rows'
-// scale (kRelativeShift); the exact system (D = delta_c, possibly 0) is then met by iterative
-// refinement on the unperturbed matrix.
+// supernodal Cholesky (CHOLMOD, SuiteSparse; an engine internal, public for its tests;
+// `--kkt cholesky`). The regularized KKT matrix K_D = [W, J^T; J, -D] with D > 0 diagonal is
+// congruent to diag(M, -D) with the primal Schur complement M = W + J^T D^-1 J, so K_D has the
+// inertia of a minimizer (n positive, m negative pivots) exactly when M is positive definite:
+// one Cholesky of M factorizes the system and tests the inertia. M has the pattern of W plus
+// each constraint row's variable pairs (for the coplanarity rows the pairs of one face's
+// corners, which W's constraint curvature already couples), 3 unknowns per point instead of 3
+// per point plus one per row, and it is SPD, so the supernodal factorization runs on BLAS-3
+// kernels without pivoting. D is the KKT matrix's own -delta_c where that is larger, else a
+// small multiple of each row's scale (kRelativeShift); the exact system (D = delta_c, possibly
+// 0) is then met by iterative refinement on the unperturbed matrix.
 #include <Eigen/SparseCore>
 #include <memory>
 #include <vector>
