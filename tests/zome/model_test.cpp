@@ -7,24 +7,18 @@
 
 #include "facet/zome/io.h"
 #include "facet/zome/model.h"
+#include "cube_model.h"
 #include "test_support.h"
 
 using namespace facet::zome;
 
 namespace {
 
-ZVec P(std::int64_t x, std::int64_t y, std::int64_t z) {
-  return ZVec(ZNumber::integer(x), ZNumber::integer(y), ZNumber::integer(z));
-}
+using test::P;
 
 /// The unit cube of b0 struts with outward-oriented quad faces: a closed oriented 2-manifold.
 ZomeModel cube() {
-  ZomeModel m;
-  for (int i = 0; i < 8; ++i) m.add_node(P(i & 1, (i >> 1) & 1, (i >> 2) & 1));
-  const int e[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
-                        {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
-  for (auto& s : e) m.add_strut(s[0], s[1]);
-  m.faces = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  ZomeModel m = test::unit_cube();
   m.transform.scale = 0.123456789012345678;
   m.transform.translation = {1.0 / 3, -2.5, 1e-7};
   return m;
