@@ -129,11 +129,15 @@ void Sqp::sqp_phase() {
     double dw = 0;
     bool projected = false;
     // Where the inertia correction fails (J nearly rank deficient at a degenerate iterate), the
-    // row-projected Hessian of the homotopy gives a descent step instead of a hand-over.
-    if (!factorize_exact_or_projected(mu_lm_, dw, projected, false) &&
-        !factorize_exact_or_projected(mu_lm_, dw, projected, true)) {
-      status_ = "inertia correction failed";
-      break;
+    // row-projected Hessian of the homotopy (the Hessians are evaluated) gives a descent step
+    // instead of a hand-over.
+    if (!factorize_exact_or_projected(mu_lm_, dw, projected, false)) {
+      projected = !rows_curv_.empty();
+      if (projected) assemble(true), dw = mu_lm_;
+      if (!projected || factorize(dw) != 1) {
+        status_ = "inertia correction failed";
+        break;
+      }
     }
     Step s;
     s.g1 = m_ ? g_.lpNorm<1>() : 0.0;
