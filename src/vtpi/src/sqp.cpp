@@ -320,6 +320,7 @@ double Sqp::inertia_search(double floor) {
     double dw = std::max(floor, delta_last_ == 0 ? 1e-4 : std::max(1e-20, delta_last_ / 3));
     int ok = 0;
     for (int tries = 0; (ok = factorize(dw)) != 1; ++tries) {
+      if (out_of_time()) return -1.0;
       if (dw > 1e6 * diag_scale_ || tries > 40) break;
       dw *= delta_last_ == 0 ? 100 : 8;
     }
@@ -327,7 +328,7 @@ double Sqp::inertia_search(double floor) {
       delta_last_ = dw;
       return dw;
     }
-    if (delta_c_ >= 1e-4) return -1.0;
+    if (delta_c_ >= 1e-4 || out_of_time()) return -1.0;
     delta_c_ = delta_c_ == 0 ? 1e-8 : 100 * delta_c_;
   }
 }
@@ -360,6 +361,14 @@ bool Sqp::factorize_exact_or_projected(double floor, double& dw, bool& projected
   dw = inertia_search(floor);
   regularized_last_ = dw > floor;
   return dw >= 0;
+}
+
+bool Sqp::out_of_time() {
+  if (o_.time_limit > 0 && total_.seconds() > o_.time_limit && !timed_out_) {
+    timed_out_ = true;
+    status_ = "stopped (time limit)";
+  }
+  return timed_out_;
 }
 
 bool Sqp::kkt_solve(const Eigen::VectorXd& rx, const Eigen::VectorXd& rc, Eigen::VectorXd& dx,

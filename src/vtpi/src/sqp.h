@@ -139,6 +139,9 @@ class Sqp {
   void assemble_jacobian_only();
   /// 1: n positive and m negative pivots; 0: wrong inertia; -1: a (nearly) zero pivot.
   int factorize(double dw);
+  /// SolverOptions::time_limit passed (then status_ says so): checked between factorizations,
+  /// so that no loop of them (inertia correction, homotopy retries, restoration) overruns it.
+  bool out_of_time();
   /// Inertia correction once dw = floor has failed (Ipopt's rule, Wachter & Biegler 2006,
   /// Alg. IC); returns dw, or -1.
   double inertia_search(double floor);
@@ -192,7 +195,7 @@ class Sqp {
   std::vector<double> base_;             ///< the unregularized KKT values (assemble())
   double delta_last_ = 0, delta_c_ = 0, mu_lm_ = 0, t_factor_ = 0, t_project_ = 0, diag_scale_ = 0;
   int factorizations_ = 0, iterations_ = 0;
-  bool converged_ = false, regularized_last_ = false;
+  bool converged_ = false, regularized_last_ = false, timed_out_ = false;
   std::string status_ = "maximum number of iterations exceeded";
   std::vector<double> xfull_, trial_full_;
   Eigen::VectorXd x_, lambda_, grad_, g_, g_trial_, g0_;

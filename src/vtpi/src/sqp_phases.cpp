@@ -63,14 +63,14 @@ void Sqp::homotopy() {
   double s = m_ > 0 && g0_.lpNorm<Eigen::Infinity>() > o_.constraint_tolerance ? 1.0 : 0.0;
   double ds = 0.25;
   while (s > 0 && iterations_ < o_.max_iterations) {
-    if (o_.time_limit > 0 && total_.seconds() > o_.time_limit) break;
+    if (out_of_time()) break;
     gradient(xfull_, grad_);
     jacobian(xfull_);
     double dw = 0;
     bool projected = false;
     if (!factorize_exact_or_projected(0.0, dw, projected, true)) break;
     bool moved = false;
-    for (int retry = 0; retry < kHomotopyRetries && ds > 1e-8; ++retry) {
+    for (int retry = 0; retry < kHomotopyRetries && ds > 1e-8 && !out_of_time(); ++retry) {
       const double s_new = std::max(0.0, s - ds);
       Eigen::VectorXd dx, lp;
       if (!kkt_solve(-grad_, -(g_ - s_new * g0_), dx, lp)) break;
@@ -134,8 +134,8 @@ void Sqp::sqp_phase() {
     if (!factorize_exact_or_projected(mu_lm_, dw, projected, false)) {
       projected = !rows_curv_.empty();
       if (projected) assemble(true), dw = mu_lm_;
-      if (!projected || factorize(dw) != 1) {
-        status_ = "inertia correction failed";
+      if (timed_out_ || !projected || factorize(dw) != 1) {
+        if (!timed_out_) status_ = "inertia correction failed";
         break;
       }
     }
@@ -150,6 +150,7 @@ void Sqp::sqp_phase() {
     if (s.accepted) mu_lm_ = mu_lm_ > 1e-8 ? mu_lm_ / 4 : 0;
     else filter_backtracking(s);
     if (s.accepted && !s.f_type) filter_.push_back({(1 - 1e-5) * s.g1, E_ - 1e-8 * s.g1});
+    if (!s.accepted && timed_out_) break;
     if (!s.accepted && restorations_ < kRestorations && m_ > 0) {
       ++restorations_;
       if (restore_feasibility(primal_inf)) {
@@ -191,10 +192,7 @@ bool Sqp::should_stop(double primal_inf, double dual_inf, double lambda_max) {
     acceptable_iterations_ = 0;
   }
   if (iterations_ >= o_.max_iterations) return true;
-  if (o_.time_limit > 0 && total_.seconds() > o_.time_limit) {
-    status_ = "stopped (time limit)";
-    return true;
-  }
+  if (out_of_time()) return true;
   if (primal_inf <= kStallFeasible &&
       (std::isinf(record_energy_) || E_ < record_energy_ - kStallDecrease * std::abs(record_energy_)))
     record_energy_ = E_, record_iteration_ = iterations_;
@@ -254,7 +252,7 @@ void Sqp::sqp_step(Step& s, double& dw) {
         }
       }
     }
-    if (attempt >= kRegularizedRetries) return;
+    if (attempt >= kRegularizedRetries || out_of_time()) return;
     if (mu_lm_ >= kMaxRegularization * diag_scale_) return;  // then backtracking
     mu_lm_ = std::min(std::max(4 * mu_lm_, std::max(dw, 1e-4)), kMaxRegularization * diag_scale_);
     dw = std::max(dw, mu_lm_);
@@ -280,7 +278,7 @@ void Sqp::filter_backtracking(Step& s) {
 // 100-fold (or below the tolerance).
 bool Sqp::restore_feasibility(double primal_inf) {
   const double target = std::max(o_.constraint_tolerance, 1e-2 * primal_inf);
-  for (int k = 0; k < 30; ++k) {
+  for (int k = 0; k < 30 && !out_of_time(); ++k) {
     jacobian(xfull_);
     assemble_jacobian_only();
     Eigen::VectorXd d, y;

@@ -119,7 +119,8 @@ struct SolverOptions {
   /// bounding box by the applications, so this is relative to the model's size).
   double constraint_tolerance = 1e-10;
   int max_iterations = 3000;
-  /// Wall-clock cap in seconds (<= 0: none); checked after every iteration.
+  /// Wall-clock cap in seconds (<= 0: none); the Newton/SQP path checks it between KKT
+  /// factorizations (one factorization is not interrupted), Ipopt after every iteration.
   double time_limit = 0;
   /// Ipopt's barrier strategy: "monotone" or "adaptive".
   std::string mu_strategy = "adaptive";
