@@ -5,6 +5,8 @@
 //   facet_bench_planar_planarize scaling [DATA]  HLL (the default) on quads of growing size (fandisk,
 //                                               fertility, gear, sword, plus generated grids)
 //   facet_bench_planar_planarize mesh FILE [PRESET]
+//                                               (--subdivide K: K Catmull-Clark steps first, an
+//                                               all-quad mesh of about 4^K times the faces)
 //   facet_bench_planar_planarize grid N [PRESET]  the generated twisted N x N quad grid
 //                                               (facet generate quad-grid --resolution N;
 //                                               N = 320: 102400 quads)
@@ -27,12 +29,14 @@
 #include "facet/core/report.h"
 #include "facet/planar/planarize.h"
 
+#include <OpenMesh/Tools/Subdivider/Uniform/CatmullClarkT.hh>
+
 using namespace facet;
 namespace fs = std::filesystem;
 
 namespace {
 
-int g_warm = -1;
+int g_warm = -1, g_subdivide = 0;
 double g_time_limit = 0;
 vtpi::SolverMethod g_method = vtpi::SolverMethod::Auto;
 vtpi::KktFactorization g_kkt = vtpi::KktFactorization::Auto;
@@ -86,6 +90,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> pos;
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--warm-start") && i + 1 < argc) g_warm = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--subdivide") && i + 1 < argc) g_subdivide = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--time-limit") && i + 1 < argc) g_time_limit = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--solver") && i + 1 < argc) {
       const std::string m = argv[++i];
@@ -101,9 +106,18 @@ int main(int argc, char** argv) {
   try {
     if (mode == "mesh") {
       if (pos.empty()) return std::fprintf(stderr, "usage: mesh FILE [PRESET]\n"), 2;
+      PolyMesh m = read_mesh(pos[0]);
+      std::string name = fs::path(pos[0]).filename().string();
+      if (g_subdivide > 0) {
+        // OpenMesh's Catmull-Clark: the 30k-100k-quad rows from real meshes.
+        OpenMesh::Subdivider::Uniform::CatmullClarkT<PolyMesh> cc;
+        cc.attach(m);
+        cc(g_subdivide);
+        cc.detach();
+        name += " (Catmull-Clark x" + std::to_string(g_subdivide) + ")";
+      }
       header();
-      run(fs::path(pos[0]).filename().string(), read_mesh(pos[0]), pos.size() > 1 ? pos[1] : "HLL",
-          planar::NormalInit::Standard);
+      run(name, m, pos.size() > 1 ? pos[1] : "HLL", planar::NormalInit::Standard);
       return 0;
     }
     if (mode == "grid") {
