@@ -10,6 +10,7 @@
 #include "facet/core/io.h"
 #include "facet/zome/io.h"
 #include "facet/zome_panel/panel.h"
+#include "facet/zome_panel/prepare.h"
 #include "facet/zome_panel/report.h"
 
 namespace facet::cli {
@@ -26,6 +27,9 @@ struct PanelCmdOptions {
   std::vector<double> plane, start;
   int plane_type = 1;
   PanelOptions panel;
+  std::string component;
+  std::vector<double> cut_plane;
+  bool fill_holes = false, cut_seams = false;
   bool skip_check = false;
   CommonOptions common;
 };
@@ -40,7 +44,23 @@ void run_panel(PanelCmdOptions& o) {
     p.threads = o.common.threads;
     SigintGuard sigint;
     p.stop = &SigintGuard::flag();
-    const PolyMesh mesh = read_mesh(o.input);
+    PatchPreparation prep;
+    if (!o.component.empty() && o.component != "largest")
+      throw InputError("zome panel: --component must be 'largest'");
+    prep.largest_component = o.component == "largest";
+    prep.cut_seams = o.cut_seams;
+    prep.fill_holes = o.fill_holes;
+    if (!o.cut_plane.empty()) {
+      if (o.cut_plane.size() != 6) throw InputError("zome panel: --cut-plane needs x,y,z,nx,ny,nz");
+      prep.has_cut_plane = true;
+      std::copy(o.cut_plane.begin(), o.cut_plane.end(), prep.cut_plane.begin());
+    }
+    PolyMesh mesh = read_mesh(o.input);
+    if (prep.any()) {  // Section 10.5: make the input a disk first
+      PreparedPatch pp = prepare_patch(mesh, prep);
+      report["preparation"] = pp.to_json();
+      mesh = std::move(pp.mesh);
+    }
     require_disk(mesh, o.input);  // names the file
     Progress progress = stderr_progress("zome panel", o.common);
     const PanelResult r = panel_surface(mesh, p, progress);
@@ -88,6 +108,19 @@ void register_zome_panel(CLI::App& app) {
   sp->add_option("--plane", o->plane, "Symmetry plane x,y,z,nx,ny,nz")->delimiter(',')->expected(6);
   sp->add_option("--plane-type", o->plane_type, "Zome plane type aligned with the plane: 1, 2, 3 (default 1)");
   sp->add_option("--start", o->start, "Start point x,y,z (default: the harmonic centre)")->delimiter(',')->expected(3);
+  sp->add_option("--cut-plane", o->cut_plane,
+                 "Keep only the faces in front of the plane x,y,z,nx,ny,nz (Section 10.5: cut a "
+                 "closed mesh open)")
+      ->delimiter(',')
+      ->expected(6);
+  sp->add_option("--component", o->component,
+                 "largest: panel the largest connected component (after splitting non-manifold "
+                 "vertices into their fans)");
+  sp->add_flag("--fill-holes", o->fill_holes,
+               "Close every boundary loop but the longest by a fan (holes smaller than a panel)");
+  sp->add_flag("--cut-seams", o->cut_seams,
+               "Cut a patch with several boundary loops open along the shortest paths between "
+               "its loops (Section 10.5)");
   sp->add_option("--alpha", o->panel.alpha, "Cost weight of E_orient (default 2/3, Section 10.4)");
   sp->add_option("--max-depth", o->panel.max_depth, "Panels per segment filling (default 5)");
   sp->add_option("--branching", o->panel.branching, "Lowest-cost panels tried per active strut (default 24)");

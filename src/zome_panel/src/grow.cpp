@@ -21,16 +21,24 @@ void require_disk(const PolyMesh& s, const std::string& source) {
   const MeshStats st = compute_mesh_stats(s);
   if (st.closed)
     throw TopologyError(source + ": the surface is closed; zome panel needs a disk-topology patch "
-                                 "(Section 10.5: cut it open first, e.g. at the bottom or the back)");
+                                 "(Section 10.5: cut it open first, e.g. at the bottom or the back: --cut-plane)");
   if (st.components != 1)
     throw TopologyError(source + ": the patch has " + std::to_string(st.components) +
-                        " components; zome panel needs one disk-topology patch");
-  if (!st.manifold || st.boundary_loops != 1 || st.euler_characteristic != 1)
+                        " components; zome panel needs one disk-topology patch (--component "
+                        "largest panels the largest one)");
+  if (!st.manifold)
+    throw TopologyError(source + ": " + std::to_string(st.nonmanifold_vertices) +
+                        " non-manifold vertices (the boundary touches itself); zome panel needs a "
+                        "disk (--component largest splits them into their fans and keeps the "
+                        "largest part)");
+  if (st.boundary_loops != 1 || st.euler_characteristic != 1)
     throw TopologyError(source + ": not a disk (" + std::to_string(st.boundary_loops) +
                         " boundary loops, Euler characteristic " +
-                        std::to_string(st.euler_characteristic) +
-                        (st.manifold ? "" : ", non-manifold vertices") +
-                        "); zome panel needs one boundary loop");
+                        std::to_string(st.euler_characteristic) + "); zome panel needs one boundary loop" +
+                        (st.boundary_loops > 1 && st.genus == 0
+                             ? " (--fill-holes closes all but the longest, --cut-seams cuts it open along the "
+                               "shortest paths between its loops)"
+                             : std::string()));
 }
 
 PolyMesh as_triangles(const PolyMesh& s) {
