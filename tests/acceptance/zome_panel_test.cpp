@@ -1,5 +1,6 @@
 // Acceptance: `facet zome panel` on the patches of ../shared/data/patches (Chapter 10), free
-// mode and symmetry mode with planes of type 1, 2 and 3; every result re-checked by
+// mode, prepared almost-disk inputs (Section 10.5) and symmetry mode with planes of type 1, 2
+// and 3 on the hemisphere and two masks; every result re-checked by
 // `facet zome check` and by the command's independent check, the written files read back.
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "facet/core/io.h"
+#include "facet/zome/collisions.h"
 #include "facet/zome/io.h"
 #include "facet/zome_panel/check.h"
 #include "test_support.h"
@@ -75,7 +77,8 @@ TEST_P(FreeMode, CompleteValidDiskPaneling) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Patches, FreeMode,
-                         ::testing::Values("hemisphere.off", "patch-20.off", "nefertiti.off"),
+                         ::testing::Values("hemisphere.off", "patch-20.off", "nefertiti.off",
+                                           "cat_head.obj", "demosthenes.obj"),
                          [](const auto& test_info) {
                            std::string n = test_info.param;
                            for (char& c : n)
@@ -180,7 +183,8 @@ TEST_P(CurvedPatch, CompleteWithoutHoles) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Patches, CurvedPatch,
-                         ::testing::Values("three_peaks.off", "patch-01.off", "hand_open.obj", "lion-head.off"),
+                         ::testing::Values("three_peaks.off", "patch-01.off", "hand_open.obj", "lion-head.off",
+                                           "mannequin-devil.off"),
                          [](const auto& param_info) {
                            std::string n = param_info.param;
                            for (char& c : n)
@@ -188,36 +192,130 @@ INSTANTIATE_TEST_SUITE_P(Patches, CurvedPatch,
                            return n;
                          });
 
-class SymmetryMode : public ::testing::TestWithParam<int> {};
+struct SymmetryCase {
+  std::string patch, plane, extra;
+  int type;
+  int faces = 40;
+};
+void PrintTo(const SymmetryCase& c, std::ostream* os) { *os << c.patch << " type " << c.type; }
+
+class SymmetryMode : public ::testing::TestWithParam<SymmetryCase> {};
 
 TEST_P(SymmetryMode, ExactlyMirrorSymmetric) {
-  // The hemisphere patch is symmetric about x = 0 (Figure 10.12 uses planes of type 1, 2, 3).
-  const auto in = patch("hemisphere.off");
-  if (in.empty()) GTEST_SKIP() << "../shared/data/patches/hemisphere.off not found";
+  // Figure 10.12: planes of type 1, 2, 3 on the hemisphere patch (symmetric about x = 0) and
+  // on masks: nefertiti (about x = 0.07), suzanne's face (about x = 1.2535, cut open at the
+  // back, eye sockets filled) and lion-head (about x = 0).
+  const SymmetryCase& c = GetParam();
+  const auto in = patch(c.patch);
+  if (in.empty()) GTEST_SKIP() << "../shared/data/patches/" << c.patch << " not found";
   TempDir tmp;
   const auto out = tmp / "sym.zome.json";
   const auto rep = tmp / "report.json";
   const auto r = run_cli("zome panel '" + in.string() + "' -o '" + out.string() +
-                         "' --faces 40 --mode symmetry --plane 0,0,0,1,0,0 --plane-type " +
-                         std::to_string(GetParam()) + " --time-limit 120 --quiet --report '" +
+                         "' --faces " + std::to_string(c.faces) + " --mode symmetry --plane " + c.plane + " --plane-type " +
+                         std::to_string(c.type) + " " + c.extra + " --time-limit 120 --quiet --report '" +
                          rep.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = read_json(rep);
+  EXPECT_EQ(j["status"], "complete") << j.dump(1);
+  EXPECT_EQ(j["result"]["growing"]["open_places"], 0);
   EXPECT_TRUE(j["verification"]["mirror_symmetric"].get<bool>());
-  EXPECT_EQ(j["mode_table_10_1"], "A/S" + std::to_string(GetParam()));
-  expect_valid_paneling(out);
-  // Independently of the command: the written model is its own mirror image.
+  EXPECT_EQ(j["mode_table_10_1"], "A/S" + std::to_string(c.type));
+  expect_valid_paneling(out);  // includes `facet zome check` (ball clearance across Sigma)
+  // Independently of the command: the written model is its own mirror image, and it has no
+  // strut through a ball or crossing another one.
   const zome::ZomeModel m = zome::read_model(out);
   zome::GVec normal{};
   for (const auto& pl : zome::zome_system().planes())
-    if (pl.type == GetParam()) {
+    if (pl.type == c.type) {
       normal = pl.normal;
       break;
     }
   EXPECT_TRUE(zome_panel::is_mirror_symmetric(m, normal));
+  EXPECT_TRUE(zome::find_collisions(m).collisions.empty());
+  EXPECT_GE(j["result"]["table_10_1"]["faces"].get<int>(), 15);
+  EXPECT_GE(j["result"]["covered_area_fraction"].get<double>(), 0.95);
 }
 
-INSTANTIATE_TEST_SUITE_P(PlaneTypes, SymmetryMode, ::testing::Values(1, 2, 3));
+std::vector<SymmetryCase> symmetry_cases() {
+  std::vector<SymmetryCase> out;
+  const std::string suzanne_face = "--cut-plane 0,0,0.3,0,0,1 --component largest --fill-holes";
+  for (int t = 1; t <= 3; ++t) {
+    out.push_back({"hemisphere.off", "0,0,0,1,0,0", "", t});
+    out.push_back({"nefertiti.off", "0.07,0,0,1,0,0", "", t});
+    out.push_back({"suzanne.obj", "1.2535,0,0,1,0,0", suzanne_face, t});
+  }
+  // lion-head at this scale: the half once grew onto its own struts in Sigma and closed onto
+  // the plane (glued to a closed or non-manifold surface); now each strut in Sigma keeps one
+  // panel of the half and the struts in Sigma on the front stay one run.
+  out.push_back({"lion-head.off", "0,0,0,1,0,0", "", 1, 30});
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(PlaneTypes, SymmetryMode, ::testing::ValuesIn(symmetry_cases()),
+                         [](const auto& info) {
+                           std::string n = info.param.patch.substr(0, info.param.patch.find('.'));
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n + "_type" + std::to_string(info.param.type) + "_faces" +
+                                  std::to_string(info.param.faces);
+                         });
+
+struct PreparedCase {
+  std::string patch, options, field;
+  int expected;
+};
+void PrintTo(const PreparedCase& c, std::ostream* os) { *os << c.patch << " " << c.options; }
+
+class PreparedInput : public ::testing::TestWithParam<PreparedCase> {};
+
+TEST_P(PreparedInput, CompleteValidDiskPaneling) {
+  // Inputs that are almost disks (Section 10.5): suzanne (head and two eyes; the head a sphere
+  // with two eye sockets) as its face, cut open behind the eyes with the sockets filled;
+  // falconstatue_open (its boundary touches itself in one vertex) as its largest part.
+  const PreparedCase& c = GetParam();
+  const auto in = patch(c.patch);
+  if (in.empty()) GTEST_SKIP() << "../shared/data/patches/" << c.patch << " not found";
+  TempDir tmp;
+  const auto out = tmp / "out.zome.json";
+  const auto rep = tmp / "report.json";
+  const std::string base = "zome panel '" + in.string() + "' -o '" + out.string() + "' --faces 40 --quiet";
+  const auto refused = run_cli(base);
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--component largest"), std::string::npos) << refused.output;
+  const auto r = run_cli(base + " " + c.options + " --time-limit 300 --report '" + rep.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = read_json(rep);
+  EXPECT_EQ(j["status"], "complete") << j.dump(1);
+  EXPECT_EQ(j["result"]["growing"]["open_places"], 0);
+  EXPECT_EQ(j["preparation"][c.field].get<int>(), c.expected) << j["preparation"].dump();
+  expect_valid_paneling(out);
+  const zome::ZomeModel m = zome::read_model(out);
+  EXPECT_GE(int(m.faces.size()), 15);
+  // Covered against the prepared patch is the report's; against the whole input it is less
+  // only by the parts that were removed.
+  EXPECT_GE(j["result"]["covered_area_fraction"].get<double>(), 0.95);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Patches, PreparedInput,
+    ::testing::Values(PreparedCase{"suzanne.obj", "--cut-plane 0,0,0.3,0,0,1 --component largest --fill-holes",
+                                   "filled_holes", 2},
+                      PreparedCase{"falconstatue_open.obj", "--component largest", "split_vertices", 1}),
+    [](const auto& info) { return info.param.patch.substr(0, info.param.patch.find('.')); });
+
+TEST(ZomePanelInput, AnnulusIsRefusedWithTheHint) {
+  // suzanne's head alone is a sphere with two eye sockets: two boundary loops.
+  const auto in = patch("suzanne.obj");
+  if (in.empty()) GTEST_SKIP() << "../shared/data/patches/suzanne.obj not found";
+  TempDir tmp;
+  const auto r = run_cli("zome panel '" + in.string() + "' -o '" + (tmp / "x.zome.json").string() +
+                         "' --faces 40 --component largest");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("2 boundary loops"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--cut-seams"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "x.zome.json"));
+}
 
 TEST(ZomePanelInput, ClosedMeshIsRefusedWithTheHint) {
   const auto dir = data_dir();

@@ -122,6 +122,9 @@ void Grower::set_symmetry(const zome::GVec& normal, const std::vector<char>& mir
   if (!nodes_.empty()) throw std::logic_error("zome panel: set_symmetry() after nodes exist");
   symmetric_ = true;
   plane_normal_ = normal;
+  const auto n = zome::to_double(normal);
+  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  plane_unit_ = {n[0] / len, n[1] / len, n[2] / len};
   mirrorable_ = mirrorable;
 }
 

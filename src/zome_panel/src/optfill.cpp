@@ -119,6 +119,56 @@ bool Grower::intersects(const State& st, const detail::PanelGeom& g) const {
   }
   for (const auto& t : st.geoms)
     if (detail::panels_intersect(g, t) || detail::ball_clash(g, &t, ball)) return true;
+  return symmetric_ && mirror_clash(st, g, ball);
+}
+
+detail::PanelGeom Grower::mirrored(const detail::PanelGeom& g) const {
+  detail::PanelGeom m = g;
+  m.lo = {1e300, 1e300, 1e300};
+  m.hi = {-1e300, -1e300, -1e300};
+  const auto& n = plane_unit_;
+  for (int i = 0; i < g.sides; ++i) {
+    const auto& d = g.d[i];
+    const double t = 2 * (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]);
+    if (nodes_[g.ids[i]].side != 0) {
+      m.ids[i] = -2 - g.ids[i];
+      for (int k = 0; k < 3; ++k) m.d[i][k] = d[k] - t * n[k];
+    }
+    for (int k = 0; k < 3; ++k) {
+      m.lo[k] = std::min(m.lo[k], m.d[i][k]);
+      m.hi[k] = std::max(m.hi[k], m.d[i][k]);
+    }
+  }
+  return m;
+}
+
+bool Grower::mirror_clash(const State& st, const detail::PanelGeom& g, double ball) const {
+  // Symmetry mode (Section 10.3): only the positive half is grown, so the ball clearance
+  // against the mirrored half is tested by mirroring the candidate (g against the image of a
+  // panel f is f against the image of g). Panels cannot intersect their images except in
+  // Sigma, where both halves share the nodes and struts. Only corners closer than the ball
+  // radius to Sigma can clash.
+  const auto& n = plane_unit_;
+  double nearest = 1e300;
+  for (int i = 0; i < g.sides; ++i)
+    nearest = std::min(nearest, g.d[i][0] * n[0] + g.d[i][1] * n[1] + g.d[i][2] * n[2]);
+  if (nearest > ball + 1e-6) return false;
+  const detail::PanelGeom m = mirrored(g);
+  if (detail::ball_clash(g, &m, ball)) return true;
+  detail::PanelGeom reach = m;
+  for (int k = 0; k < 3; ++k) reach.lo[k] -= ball, reach.hi[k] += ball;
+  std::vector<int> seen;
+  for (const auto key : grid_cells(reach)) {
+    auto it = grid_.find(key);
+    if (it == grid_.end()) continue;
+    for (int f : it->second) {
+      if (std::find(seen.begin(), seen.end(), f) != seen.end()) continue;
+      seen.push_back(f);
+      if (faces_[f].alive && detail::ball_clash(m, &faces_[f].geom, ball)) return true;
+    }
+  }
+  for (const auto& t : st.geoms)
+    if (detail::ball_clash(m, &t, ball)) return true;
   return false;
 }
 
@@ -203,12 +253,29 @@ std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, in
     for (int k = 0; k < c.sides && ok; ++k) {
       const int a = p.nodes[k], b = p.nodes[(k + 1) % c.sides];
       ok = edge_free(st, a, b) && slot_free(st, a, b);
+      // Symmetry mode: a strut in Sigma has one panel in the half (the other is its mirror
+      // image), so it is never grown onto from the half's side again.
+      if (ok && symmetric_ && on_plane(a) && on_plane(b)) ok = edge_free(st, b, a);
     }
     if (ok && !forbidden_.empty() && forbidden_.count(loop_key(p.sides, p.nodes))) ok = false;
     if (ok && symmetry_ok(p)) cands.push_back(p);
   }
   for (PlacedPanel& p : cands) p.cost = cost(p.sides, p.nodes);  // cached per panel
   return cands;
+}
+
+bool Grower::one_chain(const std::vector<int>& front) const {
+  // Symmetry mode: the front struts in Sigma (both ends on it) form one run that is not the
+  // whole front, so that the half glued to its mirror image along them is a disk (two runs
+  // would glue to an annulus, the whole front to a closed surface).
+  const std::size_t m = front.size();
+  std::size_t in = 0, starts = 0;
+  auto chain = [&](std::size_t i) { return on_plane(front[i % m]) && on_plane(front[(i + 1) % m]); };
+  for (std::size_t i = 0; i < m; ++i) {
+    in += chain(i);
+    starts += chain(i) && !chain(i + m - 1);
+  }
+  return in < m && starts <= 1;
 }
 
 bool Grower::covered(const State& st, std::size_t pos) const {
@@ -229,6 +296,7 @@ void Grower::recurse(Search& s, State& st, int depth) {
     }
   }
   if (pos == st.front.size()) {  // S is empty: the filling is complete and valid
+    if (symmetric_ && !one_chain(st.front)) return;
     const double pen = penalty(st);
     const double total = st.cost * pen;
     if (total < s.best_cost) {

@@ -171,7 +171,12 @@ PanelStats panel_stats(const zome::ZomeModel& m, const PolyMesh& input) {
   st.max_distance = mx / diag;
   // Coverage: a face of S is covered when the closest point of Z to its centroid is not on the
   // boundary of Z (it lies in a panel or on an interior strut or node of Z: S runs under Z).
-  const PolyMesh zmesh = build_polymesh(zsoup, "zome mesh");
+  PolyMesh zmesh;
+  try {
+    zmesh = build_polymesh(zsoup, "zome mesh");
+  } catch (const InputError& e) {  // a result that is no manifold is a failure of the growing
+    throw SolverError(std::string("zome panel: the paneling is not a manifold: ") + e.what());
+  }
   const SurfaceProjector to_z(zmesh);
   auto on_boundary = [&](const SurfaceProjector::Hit& hit) {
     for (auto h : zmesh.fh_range(zmesh.face_handle(hit.face))) {

@@ -45,7 +45,8 @@ std::vector<int> mirror_vector_table(const zome::GVec& normal) {
   return table;
 }
 
-std::vector<ZVec> mirror_nodes(const zome::ZomeModel& half, const std::vector<int>& mirror) {
+std::vector<ZVec> mirror_nodes(const zome::ZomeModel& half, const std::vector<int>& mirror,
+                               const zome::GVec& normal) {
   const zome::ZomeSystem& sys = zome::zome_system();
   const int n = int(half.nodes.size());
   std::vector<std::vector<std::pair<int, int>>> adj(n);
@@ -55,11 +56,13 @@ std::vector<ZVec> mirror_nodes(const zome::ZomeModel& half, const std::vector<in
     adj[s.a].push_back({s.b, s.vector});
     adj[s.b].push_back({s.a, zome::ZomeSystem::negated(s.vector)});
   }
+  // Any node on Sigma is its own image (a repair may have removed the origin's panels).
   int origin = -1;
-  for (int i = 0; i < n; ++i)
-    if (half.nodes[i].is_zero()) origin = i;
-  if (origin < 0) throw SolverError("zome panel: the half paneling lost its origin node");
+  for (int i = 0; i < n && origin < 0; ++i)
+    if (zome::dot(half.nodes[i].to_golden(), normal).sign() == 0) origin = i;
+  if (origin < 0) throw SolverError("zome panel: the half paneling does not reach the symmetry plane");
   std::vector<ZVec> img(n);
+  img[origin] = half.nodes[origin];
   std::vector<char> seen(n, 0);
   std::queue<int> q;
   q.push(origin);
@@ -121,7 +124,7 @@ SymmetricGrowth grow_symmetric(const PolyMesh& surface, const SurfaceProjector& 
   out.outcome.initial = initial;
   // Mirror (exactly) and glue along the chain of symmetry nodes.
   const zome::ZomeModel half = g.model();
-  const std::vector<ZVec> img = mirror_nodes(half, mirror);
+  const std::vector<ZVec> img = mirror_nodes(half, mirror, normal);
   zome::ZomeModel& m = out.model;
   m.transform = half.transform;
   m.nodes = half.nodes;

@@ -24,10 +24,11 @@ SymmetricGrowth grow_symmetric(const PolyMesh& surface, const SurfaceProjector& 
                                const std::function<bool()>& stop);
 
 /// Exact mirror image of every node of `half` in the Zome plane through the origin with normal
-/// `plane_normal`, computed strut by strut from the origin node through the vector table
-/// `mirror_vector` (-1 for vectors without a Zome mirror image). Throws SolverError if the
-/// model is not connected to the origin or the images disagree.
-std::vector<zome::ZVec> mirror_nodes(const zome::ZomeModel& half, const std::vector<int>& mirror_vector);
+/// `plane_normal`, computed strut by strut from a node on the plane through the vector table
+/// `mirror_vector` (-1 for vectors without a Zome mirror image). Throws SolverError if no node
+/// is on the plane, the model is not connected or the images disagree.
+std::vector<zome::ZVec> mirror_nodes(const zome::ZomeModel& half, const std::vector<int>& mirror_vector,
+                                     const zome::GVec& plane_normal);
 
 /// Zome vector id of the mirror image of each Zome vector in the plane with this normal, or -1.
 std::vector<int> mirror_vector_table(const zome::GVec& plane_normal);

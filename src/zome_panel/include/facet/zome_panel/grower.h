@@ -125,9 +125,15 @@ class Grower {
   std::vector<int> front_;
   bool symmetric_ = false;
   zome::GVec plane_normal_{};
+  std::array<double, 3> plane_unit_{};  ///< plane_normal_ normalized (doubles)
+  /// The mirror image of a panel in Sigma in doubles (ids of off-plane corners negated), for
+  /// the ball clearance across Sigma.
+  detail::PanelGeom mirrored(const detail::PanelGeom& g) const;
+  bool mirror_clash(const State& st, const detail::PanelGeom& g, double ball) const;
   std::vector<char> mirrorable_;
   bool symmetry_ok(const PlacedPanel& p) const;
   bool covered(const State& st, std::size_t pos) const;
+  bool one_chain(const std::vector<int>& front) const;
   struct CostKey {
     std::array<int, 4> n;
     bool operator==(const CostKey& o) const { return n == o.n; }
