@@ -65,6 +65,7 @@ void validate(const PanelOptions& o) {
   if (o.branching < 1) throw InputError("zome panel: --branching must be >= 1");
   if (o.fill_budget < 1) throw InputError("zome panel: --fill-budget must be >= 1");
   if (o.time_limit < 0) throw InputError("zome panel: --time-limit must be >= 0");
+  if (!(o.repair_radius > 0)) throw InputError("zome panel: --repair-radius must be > 0");
   if (o.mode == Mode::Symmetry && (o.plane_type < 1 || o.plane_type > 3))
     throw InputError("zome panel: --plane-type must be 1, 2 or 3");
 }
@@ -207,7 +208,7 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
         g.forbid(q);
         break;
       }
-  g.remove_around(around, k * longest);
+  g.remove_around(around, k * o.repair_radius * longest);
   out.fixes += 1;
   if (g.face_count() == 0) g.start(out.initial);
   return true;

@@ -70,6 +70,7 @@ json report_json(const PanelResult& r, const PanelOptions& p) {
                        {"max_depth", p.max_depth},
                        {"branching", p.branching},
                        {"fill_budget", p.fill_budget},
+                       {"repair_radius", p.repair_radius},
                        {"time_limit", p.time_limit}};
   report["result"] = r.to_json();
   std::string mode_table = p.has_start ? "U/" : "A/";  // Table 10.1's A/F, U/S1, ...

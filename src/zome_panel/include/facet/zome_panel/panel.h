@@ -48,6 +48,9 @@ struct PanelOptions {
   /// Deadlock repair (Section 10.2): radius k * longest strut at the k-th failure near the same
   /// place; a place failing more than `max_repairs_per_place` times is left open.
   int max_repairs_per_place = 4;
+  /// The k-th repair near a place deletes the panels within k * repair_radius * b2 (b2 the
+  /// longest strut) of the segment's nodes.
+  double repair_radius = 1;
   int max_repairs = 200;
   /// Wall-clock limit in seconds (0: none) and an external stop flag (Ctrl-C): the largest
   /// valid partial paneling grown so far is returned with `complete == false`.
