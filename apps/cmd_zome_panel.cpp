@@ -99,6 +99,8 @@ void register_zome_panel(CLI::App& app) {
       "Examples:\n  facet zome panel patch.off -o patch.zome.json --faces 300\n"
       "  facet zome panel mask.obj -o mask.zome.json -o mask.csv --b1 0.1 --mode symmetry "
       "--plane 0,0,0,1,0,0\n"
+      "  facet zome panel suzanne.obj -o face.zome.json --faces 100 --cut-plane 0,0,0.3,0,0,1 "
+      "--component largest --fill-holes\n"
       "Outputs by extension: .zome.json .vef .mesh.json .obj .ply .off .csv (bill of materials).");
   sp->add_option("input", o->input, "Disk-topology triangle patch (.obj .off .ply .stl)")->required();
   sp->add_option("-o,--output", o->outputs, "Output model(s), repeatable")->required();
