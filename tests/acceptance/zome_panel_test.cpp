@@ -129,7 +129,7 @@ double covered_fraction(const PolyMesh& s, const zome::ZomeModel& z) {
     const double area = 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).norm();
     total += area;
     double best = 1e300;
-    Eigen::Vector3d q;
+    Eigen::Vector3d q = g;
     const std::vector<int>* face = nullptr;
     for (const auto& zf : z.faces)
       for (std::size_t k = 1; k + 1 < zf.size(); ++k) {
@@ -253,12 +253,12 @@ std::vector<SymmetryCase> symmetry_cases() {
 }
 
 INSTANTIATE_TEST_SUITE_P(PlaneTypes, SymmetryMode, ::testing::ValuesIn(symmetry_cases()),
-                         [](const auto& info) {
-                           std::string n = info.param.patch.substr(0, info.param.patch.find('.'));
+                         [](const auto& tp) {
+                           std::string n = tp.param.patch.substr(0, tp.param.patch.find('.'));
                            for (char& ch : n)
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n + "_type" + std::to_string(info.param.type) + "_faces" +
-                                  std::to_string(info.param.faces);
+                           return n + "_type" + std::to_string(tp.param.type) + "_faces" +
+                                  std::to_string(tp.param.faces);
                          });
 
 struct PreparedCase {
@@ -302,7 +302,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(PreparedCase{"suzanne.obj", "--cut-plane 0,0,0.3,0,0,1 --component largest --fill-holes",
                                    "filled_holes", 2},
                       PreparedCase{"falconstatue_open.obj", "--component largest", "split_vertices", 1}),
-    [](const auto& info) { return info.param.patch.substr(0, info.param.patch.find('.')); });
+    [](const auto& tp) { return tp.param.patch.substr(0, tp.param.patch.find('.')); });
 
 TEST(ZomePanelInput, AnnulusIsRefusedWithTheHint) {
   // suzanne's head alone is a sphere with two eye sockets: two boundary loops.
