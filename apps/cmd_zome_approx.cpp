@@ -5,6 +5,7 @@
 #include <csignal>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "cli.h"
@@ -128,12 +129,20 @@ void register_zome_approx(CLI::App& app) {
   s->add_option("--outer-fmax", c->o.weights.outer.f_max, "Outer forbidden zone F_max")->capture_default_str();
   s->add_option("--t0", c->o.anneal.t0, "Initial temperature (0: 0.1 Stdev(dE), 9.6)")->capture_default_str();
   s->add_option("--t-min", c->o.anneal.t_min, "T_min")->capture_default_str();
-  s->add_option("--alpha", c->o.anneal.alpha, "Cooling factor per accepted move")->capture_default_str();
+  auto* alpha = s->add_option("--alpha", c->o.anneal.alpha, "Cooling factor per accepted move (--schedule accepted)")
+                    ->capture_default_str();
+  auto* schedule =
+      s->add_option("--schedule", c->o.anneal.schedule,
+                    "budget: T0 -> T_min over the time limit / max proposals; accepted: T0 alpha^cnt "
+                    "(Section 9.6; the default when --alpha is given)")
+          ->transform(CLI::CheckedTransformer(std::map<std::string, Schedule>{{"budget", Schedule::Budget},
+                                                                             {"accepted", Schedule::Accepted}}));
   s->add_flag("!--allow-intersections", c->o.anneal.reject_intersections,
               "Do not reject moves whose faces intersect others (Section 9.6 as printed)");
   s->add_option("--max-proposals", c->o.anneal.max_proposals, "Stop after this many proposals (0: none)");
   add_common_options(*s, c->common);
-  s->callback([c] {
+  s->callback([c, alpha, schedule] {
+    if (alpha->count() && !schedule->count()) c->o.anneal.schedule = Schedule::Accepted;
     run("zome approx", c->common, [&](json& report) { return run_approx(*c, report); });
   });
 }

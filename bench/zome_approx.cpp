@@ -2,6 +2,8 @@
 // threads, and the dissertation's own bunny (../shared/data/zome/bunny_zimmer2014.vef) measured
 // the same way after a best similarity fit to closed/bunny.obj. Prints JSON.
 // Usage: facet_bench_zome_approx [seconds per run = 300] [mesh names, default bunny elk fertility_10k]
+//        facet_bench_zome_approx measure MESH MODEL...  (strut distances of given models, as stored
+//        and after the best similarity fit)
 #include <Eigen/Dense>
 #include <cstdio>
 #include <cstdlib>
@@ -101,9 +103,29 @@ zome::Similarity fit(const zome::ZomeModel& m, const PolyMesh& surface) {
   return best;
 }
 
+/// Strut-sample distances of each model to `mesh`: with its own transform and after fit().
+int measure(int argc, char** argv) {
+  const PolyMesh mesh = read_mesh(argv[2]);
+  std::printf("[\n");
+  for (int a = 3; a < argc; ++a) {
+    zome::ZomeModel m = zome::read_model(argv[a]);
+    const DistanceReport own = model_distance(m, mesh, 5, false);
+    m.transform = fit(m, mesh);
+    const DistanceReport fitted = model_distance(m, mesh, 5, false);
+    std::printf("%s {\"model\": \"%s\", \"nodes\": %zu, \"struts\": %zu, \"strut_rms\": %.5f,"
+                " \"strut_max\": %.5f, \"fitted_strut_rms\": %.5f, \"fitted_strut_max\": %.5f,"
+                " \"fitted_b0\": %.6g}\n",
+                a > 3 ? "," : "", argv[a], m.nodes.size(), m.struts.size(), own.rms, own.max, fitted.rms,
+                fitted.max, m.transform.scale);
+  }
+  std::printf("]\n");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 3 && argv[1] == std::string("measure")) return measure(argc, argv);
   const double seconds = argc > 1 ? std::atof(argv[1]) : 300;
   std::vector<Scene> scenes = {{"bunny", "closed/bunny.obj", 392},
                                {"elk", "closed/elk.off", 400},

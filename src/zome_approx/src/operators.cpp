@@ -435,34 +435,75 @@ bool Operator::fan_fill(const ZomeMesh& m, const ZVec& c, int required_a, int re
   return true;
 }
 
-bool Operator::fill_polygon(const ZomeMesh& m, const std::vector<int>& poly, Rng& rng, int depth) {
-  const int k = int(poly.size());
-  if (k <= 4) {
-    Change::Face F;
-    for (int i = 0; i < k; ++i) F.v[i] = poly[i];
-    F.n = k;
-    change_.new_faces.push_back(F);
-    return true;
+namespace {
+
+/// REMNODE's re-tiling of a link of k nodes by triangles and quads whose other sides are new
+/// struts between link nodes (a sub-polygon of 3 or 4 nodes is one face). The face on the side link[j] -> link[i] of the sub-polygon
+/// link[i..j] is a triangle (i, m, j) or a quad (i, m1, m2, j), which leaves sub-polygons that
+/// are again intervals of the link; the choices are tried in random order and an interval that
+/// has no tiling is remembered, so the search is polynomial in k (a plain backtracking over
+/// diagonals is exponential on long links).
+class LinkTiling {
+ public:
+  LinkTiling(const ZomeMesh& m, const std::vector<int>& link, Rng& rng)
+      : m_(m), link_(link), k_(int(link.size())), rng_(rng), ok_(std::size_t(k_ * k_), -1),
+        failed_(std::size_t(k_ * k_), 0) {}
+
+  bool fill(std::vector<Change::Face>* out) { return interval(0, k_ - 1, out); }
+
+ private:
+  /// link[i] - link[j] can be a new strut (adjacent link nodes are joined by the link already).
+  bool side(int i, int j) {
+    if (j == i + 1) return true;
+    signed char& c = ok_[std::size_t(i * k_ + j)];
+    if (c < 0) {
+      const int a = link_[i], b = link_[j];
+      c = vec_between(m_.nodes[a].z, m_.nodes[b].z) >= 0 && m_.face_of(a, b) < 0 && m_.face_of(b, a) < 0;
+    }
+    return c != 0;
   }
-  if (depth > 8) return false;
-  std::vector<std::pair<int, int>> diags;
-  for (int i = 0; i < k; ++i)
-    for (int j = i + 2; j < k; ++j)
-      if (!(i == 0 && j == k - 1)) diags.emplace_back(i, j);
-  std::shuffle(diags.begin(), diags.end(), rng);
-  for (const auto& [i, j] : diags) {
-    const int a = poly[i], b = poly[j];
-    if (vec_between(m.nodes[a].z, m.nodes[b].z) < 0) continue;
-    if (m.face_of(a, b) >= 0 || m.face_of(b, a) >= 0) continue;  // doubly connected
-    std::vector<int> p1(poly.begin() + i, poly.begin() + j + 1), p2;
-    for (int s = j; s != i; s = (s + 1) % k) p2.push_back(poly[s]);
-    p2.push_back(poly[i]);
-    const std::size_t mark = change_.new_faces.size();
-    if (fill_polygon(m, p1, rng, depth + 1) && fill_polygon(m, p2, rng, depth + 1)) return true;
-    change_.new_faces.resize(mark);
+  bool interval(int i, int j, std::vector<Change::Face>* out) {
+    if (j - i < 2) return true;
+    if (j - i <= 3) {  // a triangle or quad is one face
+      Change::Face F;
+      for (int q = i; q <= j; ++q) F.v[q - i] = link_[q];
+      F.n = j - i + 1;
+      out->push_back(F);
+      return true;
+    }
+    if (failed_[std::size_t(i * k_ + j)]) return false;
+    std::vector<std::array<int, 2>> splits;  // (m1, m2): triangle if m1 == m2
+    for (int m1 = i + 1; m1 < j; ++m1)
+      for (int m2 = m1; m2 < j; ++m2)
+        if (side(i, m1) && side(m2, j) && (m1 == m2 || side(m1, m2))) splits.push_back({m1, m2});
+    std::shuffle(splits.begin(), splits.end(), rng_);
+    const std::size_t mark = out->size();
+    for (const auto& [m1, m2] : splits) {
+      Change::Face F;
+      if (m1 == m2) {
+        F.v = {link_[i], link_[m1], link_[j], -1};
+        F.n = 3;
+      } else {
+        F.v = {link_[i], link_[m1], link_[m2], link_[j]};
+        F.n = 4;
+      }
+      out->push_back(F);
+      if (interval(i, m1, out) && interval(m1, m2, out) && interval(m2, j, out)) return true;
+      out->resize(mark);
+    }
+    failed_[std::size_t(i * k_ + j)] = 1;
+    return false;
   }
-  return false;
-}
+
+  const ZomeMesh& m_;
+  const std::vector<int>& link_;
+  int k_;
+  Rng& rng_;
+  std::vector<signed char> ok_;
+  std::vector<char> failed_;
+};
+
+}  // namespace
 
 bool Operator::valid(const ZomeMesh& m, Rng& rng) {
   change_.clear();
@@ -527,7 +568,7 @@ bool Operator::valid(const ZomeMesh& m, Rng& rng) {
     case OpKind::RemNode:
       change_.removed_faces = region_faces_;
       change_.removed_nodes = {a_};
-      if (!fill_polygon(m, link_, rng, 0)) return false;
+      if (!LinkTiling(m, link_, rng).fill(&change_.new_faces)) return false;
       break;
   }
   change_.link = link_;

@@ -3,7 +3,7 @@
 //
 // Each thread repeats: random operator, rand_entity, tag_region, valid, simulate, accept with
 // the Metropolis rule (probability exp(-dE / T); Algorithm 9.1 prints the comparison the other
-// way round), commit, untag_region; T = T0 alpha^cnt with cnt the number of accepted moves.
+// way round), commit, untag_region; T decreases geometrically (Schedule).
 // Reading (rand_entity .. simulate) happens under a shared lock, commit under the exclusive
 // lock (the "critical" sections of Section 9.5); tags keep the regions of concurrent operators
 // disjoint, so a committed delta is exact. With threads = 1 and a seed, a run is reproducible.
@@ -17,15 +17,28 @@
 
 namespace facet::zome_approx {
 
+/// Cooling schedule (Algorithm 9.1's T_i).
+enum class Schedule {
+  /// T = T0 (T_min / T0)^g, g = (share of the budget used) / (1 - quench_fraction), at most 1:
+  /// the geometric decrease of Section 9.3 with the rate that reaches T_min when the budget
+  /// (time_limit, max_proposals; whichever is used up first) is, less the quench share. Falls
+  /// back to `Accepted` when there is no budget.
+  Budget,
+  /// T = T0 alpha^cnt, cnt = accepted moves (Section 9.6 as printed).
+  Accepted,
+};
+
 struct AnnealOptions {
   double t0 = 0;              ///< initial temperature; 0: 0.1 Stdev(dE) of valid proposals (9.6)
   double t0_factor = 0.1;     ///< the 0.1 of T0 = 0.1 Stdev(dE)
   int t0_samples = 400;       ///< valid proposals sampled for Stdev(dE)
   double t_min = 1e-5;        ///< T_min (Section 9.6)
-  double alpha = 0.999995;    ///< cooling factor per accepted move (Section 9.6)
+  Schedule schedule = Schedule::Budget;
+  double alpha = 0.999995;    ///< cooling factor per accepted move (Section 9.6; `Accepted`)
   double time_limit = 300;    ///< seconds; <= 0: none
-  /// Share of the time limit kept for a quench at T_min when the schedule has not reached it by
-  /// then (a run cut by the clock otherwise ends hot, with fold-overs); 0: none.
+  /// Share of the budget spent at T_min at the end: the `Budget` schedule gets there by then;
+  /// the `Accepted` one is cut to T_min at this share of the time limit if it has not got
+  /// there (a run cut by the clock otherwise ends hot, with fold-overs); 0: none.
   double quench_fraction = 0.1;
   std::uint64_t max_proposals = 0;  ///< 0: no limit (tests)
   int threads = 1;

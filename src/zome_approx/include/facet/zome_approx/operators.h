@@ -90,7 +90,6 @@ class Operator {
   bool build_region(const ZomeMesh& mesh);
   bool fan_fill(const ZomeMesh& mesh, const ZVec& c, int required_a, int required_b);
   bool random_link_position(const ZomeMesh& mesh, Rng& rng, ZVec* out) const;
-  bool fill_polygon(const ZomeMesh& mesh, const std::vector<int>& poly, Rng& rng, int depth);
 
   OpKind kind_;
   int a_ = -1, b_ = -1;  // face (a_), strut (a_, b_) or node (a_)
