@@ -3,6 +3,8 @@
 // two-thread tag-region version gives a valid model too.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "facet/core/generators.h"
 #include "facet/zome/io.h"
 #include "facet/zome_approx/approx.h"
@@ -16,9 +18,8 @@ ApproxOptions coarse(int threads) {
   o.b1 = 0.3;
   o.anneal.threads = threads;
   o.anneal.seed = 5;
-  o.anneal.alpha = 0.9995;  // a fast schedule so that the run cools down in seconds
   o.anneal.time_limit = 0;
-  o.anneal.max_proposals = 300000;
+  o.anneal.max_proposals = 300000;  // the Budget schedule cools down over these
   return o;
 }
 }  // namespace
@@ -71,4 +72,34 @@ TEST(ZomeApproxAnneal, TwoThreadsWithTagRegions) {
 TEST(ZomeApproxAnneal, OpenInputIsRejected) {
   ApproxOptions o = coarse(1);
   EXPECT_THROW(approximate(generate::hemisphere(6), o, Progress::none()), TopologyError);
+}
+
+// Budget schedule: T falls from T0 to T_min over the share (1 - quench_fraction) of the proposal
+// budget and stays there; Accepted schedule: T = T0 alpha^accepted, ending at T_min.
+TEST(ZomeApproxAnneal, CoolingSchedules) {
+  const PolyMesh torus = generate::torus(32, 16, 1.0, 0.4);
+  ApproxOptions o = coarse(1);
+  o.anneal.max_proposals = 40000;
+  o.anneal.series_interval = 0;  // a sample every 64 proposals
+  const ApproxResult b = approximate(torus, o, Progress::none());
+  EXPECT_EQ(b.anneal.status, "max_proposals");
+  EXPECT_NEAR(b.anneal.t_final, o.anneal.t_min, 1e-9 * o.anneal.t_min);
+  const auto& series = b.anneal.series;
+  ASSERT_GT(series.size(), 100u);
+  const double log_ratio = std::log(o.anneal.t_min / b.anneal.t0);
+  for (std::size_t i = 1; i < series.size(); ++i) {
+    EXPECT_LE(series[i].temperature, series[i - 1].temperature * (1 + 1e-12));
+    // The monitor's sample lags its proposal count by at most 64 proposals per thread.
+    const double share = std::min(1.0, double(series[i].proposals) / (0.9 * 40000));
+    EXPECT_NEAR(std::log(series[i].temperature / b.anneal.t0), share * log_ratio, 0.01 * std::abs(log_ratio))
+        << "sample " << i;
+  }
+  o.anneal.schedule = Schedule::Accepted;
+  o.anneal.alpha = 0.99;
+  o.anneal.max_proposals = 0;
+  const ApproxResult a = approximate(torus, o, Progress::none());
+  EXPECT_EQ(a.anneal.status, "converged");
+  EXPECT_NEAR(a.anneal.t_final, a.anneal.t0 * std::pow(0.99, double(a.anneal.accepted)), 1e-9 * a.anneal.t0);
+  EXPECT_LT(a.anneal.t_final, o.anneal.t_min);
+  EXPECT_GE(a.anneal.t_final, o.anneal.t_min * 0.99);
 }

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "facet/core/generators.h"
+#include "facet/zome/collisions.h"
 #include "facet/zome/model.h"
 #include "facet/zome_approx/approx.h"
 #include "facet/zome_approx/operators.h"
@@ -54,6 +55,22 @@ void randomize(ZomeMesh& mesh, Rng& rng, int count) {
     op.commit(mesh, dummy);
     ++done;
   }
+}
+
+/// As randomize(), but only moves that pass the annealer's intersection test at commit
+/// (change_intersects, AnnealOptions::reject_intersections).
+int randomize_without_intersections(ZomeMesh& mesh, Rng& rng, int count) {
+  std::vector<Operator> ops;
+  for (int k = 0; k < kOperatorCount; ++k) ops.emplace_back(OpKind(k));
+  EnergySums dummy;
+  int done = 0;
+  for (int tries = 0; done < count && tries < 200 * count; ++tries) {
+    Operator& op = ops[rng() % kOperatorCount];
+    if (!op.rand_entity(mesh, rng) || !op.valid(mesh, rng) || change_intersects(mesh, op.change())) continue;
+    op.commit(mesh, dummy);
+    ++done;
+  }
+  return done;
 }
 
 std::vector<std::vector<int>> face_set(const ZomeMesh& m) {
@@ -159,4 +176,23 @@ TEST(ZomeApproxOperators, RegionOfANodeIsItsOneRing) {
   ASSERT_TRUE(region_link(fx.mesh, fx.mesh.nodes[n].faces, &link, &interior));
   EXPECT_EQ(interior, std::vector<int>{n});
   EXPECT_EQ(link.size(), 2 * fx.mesh.nodes[n].faces.size());  // quads around a voxel corner
+}
+
+// Moves that pass the commit-time intersection test keep the model physically buildable: the
+// exact collision test of src/zome (struts crossing or touching, a strut through a ball) finds
+// nothing after many random moves from the (collision-free) voxel start.
+TEST(ZomeApproxOperators, MovesWithoutIntersectionsKeepTheModelFreeOfCollisions) {
+  for (std::uint64_t seed : {3u, 17u}) {
+    Fixture fx;
+    ASSERT_EQ(zome::find_collisions(fx.vox.model).collisions.size(), 0u);
+    Rng rng(seed);
+    for (int round = 0; round < 3; ++round) {
+      EXPECT_GT(randomize_without_intersections(fx.mesh, rng, 400), 300);
+      const zome::ZomeModel m = fx.mesh.to_model({});
+      const zome::CollisionResult c = zome::find_collisions(m);
+      ASSERT_EQ(c.collisions.size(), 0u)
+          << "seed " << seed << " round " << round << ": " << c.collisions[0].message;
+      expect_valid(fx.mesh, 1, "after moves without intersections");
+    }
+  }
 }
