@@ -137,6 +137,9 @@ void register_zome_approx(CLI::App& app) {
                     "(Section 9.6; the default when --alpha is given)")
           ->transform(CLI::CheckedTransformer(std::map<std::string, Schedule>{{"budget", Schedule::Budget},
                                                                              {"accepted", Schedule::Accepted}}));
+  s->add_flag("--three-step", c->o.three_step,
+              "Section 9.6's 3-step strategy: three runs (budget split), w_o x5, x2.5, x1 while the "
+              "outer F_max grows x1, x3, x10, N_target = the previous run's N");
   s->add_flag("!--allow-intersections", c->o.anneal.reject_intersections,
               "Do not reject moves whose faces intersect others (Section 9.6 as printed)");
   s->add_option("--max-proposals", c->o.anneal.max_proposals, "Stop after this many proposals (0: none)");

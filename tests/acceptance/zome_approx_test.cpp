@@ -1,5 +1,5 @@
 // Acceptance: `zome approx` on closed meshes of genus 0-4 from ../shared/data/closed, at coarse
-// scales and a fast cooling schedule (the full schedule is the benchmark's job): the genus is
+// scales and a short budget (60,000 proposals; the full schedule is the benchmark's job): the genus is
 // kept, zome check passes, no faces intersect, and the model ends closer to the input.
 #include <gtest/gtest.h>
 
@@ -39,8 +39,7 @@ TEST_P(ZomeApproxClosed, GenusKeptValidNoIntersections) {
   o.nodes = c.b1 > 0 ? 0 : c.nodes;
   o.anneal.threads = 1;
   o.anneal.seed = 1;
-  o.anneal.alpha = 0.9995;
-  o.anneal.max_proposals = 60000;
+  o.anneal.max_proposals = 60000;  // the Budget schedule cools from T0 to T_min over these
   o.anneal.time_limit = 30;
   const ApproxResult r = approximate(mesh, o, Progress::none());
   EXPECT_EQ(r.output_genus, compute_mesh_stats(mesh).genus);

@@ -103,3 +103,29 @@ TEST(ZomeApproxAnneal, CoolingSchedules) {
   EXPECT_LT(a.anneal.t_final, o.anneal.t_min);
   EXPECT_GE(a.anneal.t_final, o.anneal.t_min * 0.99);
 }
+
+// The 3-step strategy of Section 9.6: three runs with falling w_o and tightening outer zone,
+// each from the previous result with N_target = its node count; the result stays valid.
+TEST(ZomeApproxAnneal, ThreeStepStrategy) {
+  const PolyMesh torus = generate::torus(32, 16, 1.0, 0.4);
+  ApproxOptions o = coarse(1);
+  o.anneal.max_proposals = 90000;
+  o.three_step = true;
+  const ApproxResult r = approximate(torus, o, Progress::none());
+  ASSERT_EQ(r.steps.size(), 3u);
+  EXPECT_EQ(r.output_genus, 1);
+  EXPECT_TRUE(r.check.valid) << (r.check.issues.empty() ? "" : r.check.issues[0].message);
+  EXPECT_EQ(r.intersections.face_pairs, 0);
+  EXPECT_EQ(r.steps[0].weights.n_target, double(r.initial.nodes.size()));
+  std::uint64_t proposals = 0;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_DOUBLE_EQ(r.steps[k].weights.w_orientation, o.weights.w_orientation * o.three_step_orientation[k]);
+    EXPECT_DOUBLE_EQ(r.steps[k].weights.outer.f_max, o.weights.outer.f_max * o.three_step_outer_fmax[k]);
+    if (k > 0) EXPECT_EQ(r.steps[k].weights.n_target, double(r.steps[k - 1].nodes));
+    EXPECT_NEAR(double(r.steps[k].proposals), 30000, 64);  // the stop test runs every 64 proposals
+    proposals += r.steps[k].proposals;
+  }
+  EXPECT_EQ(r.anneal.proposals, proposals);
+  EXPECT_EQ(int(r.model.nodes.size()), r.steps[2].nodes);
+  EXPECT_LT(r.distance_final.rms, r.distance_initial.rms);
+}

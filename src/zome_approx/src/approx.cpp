@@ -66,6 +66,67 @@ Voxelization voxel_start(const PolyMesh& input, double b1, int genus, Progress& 
   throw SolverError(s.str());
 }
 
+/// Section 9.6's 3-step strategy (ApproxOptions::three_step); r.anneal gets the merged runs.
+void three_step(ZomeMesh& mesh, const SurfaceField& field, const ApproxOptions& o, Progress& progress,
+                ApproxResult& r) {
+  AnnealOptions ao = o.anneal;
+  if (ao.time_limit > 0) ao.time_limit /= 3;
+  if (ao.max_proposals > 0) ao.max_proposals = std::max<std::uint64_t>(1, ao.max_proposals / 3);
+  double n_target = o.weights.n_target > 0 ? o.weights.n_target : double(mesh.node_count());
+  double offset = 0;
+  for (int step = 0; step < 3; ++step) {
+    EnergyWeights w = o.weights;
+    w.w_orientation *= o.three_step_orientation[step];
+    w.outer.f_max *= o.three_step_outer_fmax[step];
+    w.n_target = n_target;
+    Energy energy(field, w);
+    ao.seed = o.anneal.seed + std::uint64_t(step);
+    AnnealResult a = anneal(mesh, energy, ao, progress);
+    mesh = a.best;
+    StepReport sr;
+    sr.weights = w;
+    sr.start = a.start;
+    sr.end = a.end;
+    sr.nodes = mesh.node_count();
+    sr.proposals = a.proposals;
+    sr.accepted = a.accepted;
+    sr.seconds = a.seconds;
+    sr.status = a.status;
+    r.steps.push_back(sr);
+    n_target = double(sr.nodes);
+    if (step == 0) {
+      r.anneal = a;
+      r.anneal.series.clear();
+    } else {
+      r.anneal.proposals += a.proposals;
+      r.anneal.accepted += a.accepted;
+      for (int k = 0; k < kOperatorCount; ++k) {
+        r.anneal.operators[k].proposed += a.operators[k].proposed;
+        r.anneal.operators[k].valid += a.operators[k].valid;
+        r.anneal.operators[k].accepted += a.operators[k].accepted;
+        r.anneal.operators[k].intersecting += a.operators[k].intersecting;
+      }
+      r.anneal.drift = std::max(r.anneal.drift, a.drift);
+    }
+    for (SeriesPoint p : a.series) {
+      p.seconds += offset;
+      r.anneal.series.push_back(p);
+    }
+    offset += a.seconds;
+    r.anneal.seconds = offset;
+    r.anneal.t_final = a.t_final;
+    r.anneal.status = a.status;
+    r.anneal.best = a.best;
+    if (a.status == "interrupted") break;
+  }
+  // Start and end under the given weights (N_target = N0 unless given), as a single run reports.
+  EnergyWeights w = o.weights;
+  if (w.n_target <= 0) w.n_target = double(r.initial.nodes.size());
+  const Energy base(field, w);
+  r.anneal.start = base.terms(base.full(ZomeMesh::from_model(r.initial)));
+  r.anneal.end = base.terms(base.full(r.anneal.best));
+}
+
 }  // namespace
 
 int model_components(const zome::ZomeModel& m) {
@@ -119,9 +180,13 @@ ApproxResult approximate(const PolyMesh& input, const ApproxOptions& o, Progress
 
   const PolyMesh surface_z = to_zome_frame(input, r.initial.transform);
   const SurfaceField field(surface_z);
-  Energy energy(field, o.weights);
   ZomeMesh mesh = ZomeMesh::from_model(r.initial);
-  r.anneal = anneal(mesh, energy, o.anneal, progress);
+  if (o.three_step) {
+    three_step(mesh, field, o, progress, r);
+  } else {
+    Energy energy(field, o.weights);
+    r.anneal = anneal(mesh, energy, o.anneal, progress);
+  }
   r.model = r.anneal.best.to_model(r.initial.transform);
   r.anneal.best = ZomeMesh();
   r.seconds_anneal = clock.seconds();

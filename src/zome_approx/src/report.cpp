@@ -42,7 +42,9 @@ json report_json(const ApproxResult& r, const ApproxOptions& options, const std:
                        {"inner_zone", {w.inner.d_min, w.inner.d_max, w.inner.f_max}},
                        {"outer_zone", {w.outer.d_min, w.outer.d_max, w.outer.f_max}},
                        {"n_target", w.n_target > 0 ? w.n_target : double(r.initial.nodes.size())},
-                       {"t0", r.anneal.t0}, {"t_min", a.t_min}, {"alpha", a.alpha},
+                       {"t0", r.anneal.t0}, {"t_min", a.t_min},
+                       {"schedule", a.schedule == Schedule::Budget ? "budget" : "accepted"}, {"alpha", a.alpha},
+                       {"max_proposals", a.max_proposals}, {"three_step", options.three_step},
                        {"time_limit", a.time_limit}, {"seed", a.seed}, {"threads", a.threads},
                        {"reject_intersections", a.reject_intersections}};
   report["similarity"] = {{"scale_b0", r.model.transform.scale}, {"b1", r.b1},
@@ -83,6 +85,16 @@ json report_json(const ApproxResult& r, const ApproxOptions& options, const std:
   report["check"] = r.check.to_json(false);
   report["timings"] = {{"initialize", r.seconds_init}, {"anneal", r.seconds_anneal}, {"verify", r.seconds_verify}};
   report["status"] = r.anneal.status;
+  if (options.three_step) {
+    json steps = json::array();
+    for (const StepReport& s : r.steps)
+      steps.push_back({{"w_orientation", s.weights.w_orientation}, {"outer_fmax", s.weights.outer.f_max},
+                       {"n_target", s.weights.n_target}, {"E_start", terms_json(s.start, s.weights)},
+                       {"E_end", terms_json(s.end, s.weights)}, {"nodes", s.nodes},
+                       {"proposals", s.proposals}, {"accepted", s.accepted}, {"seconds", s.seconds},
+                       {"status", s.status}});
+    report["three_step"] = steps;
+  }
   return report;
 }
 

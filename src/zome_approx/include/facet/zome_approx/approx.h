@@ -4,6 +4,7 @@
 // simulated annealing of Algorithm 9.1 with the Section 9.4 energy and the seven operators of
 // Section 9.5. Topology is preserved by construction; the result is checked afterwards
 // (zome::check_model, genus, exact self-intersections, distance to the input).
+#include <array>
 #include <optional>
 #include <string>
 
@@ -25,7 +26,24 @@ struct ApproxOptions {
   std::optional<zome::ZomeModel> init;
   EnergyWeights weights;  ///< Section 9.6 defaults; n_target 0 = N0
   AnnealOptions anneal;
+  /// The "3-step" strategy of Section 9.6 (thin parts; Figure 9.8): three annealing runs, each
+  /// from the previous result with N_target = its node count, the budget split evenly, the
+  /// orientation weight falling (w_o times `three_step_orientation`) while the outer forbidden
+  /// zone tightens (outer F_max times `three_step_outer_fmax`).
+  bool three_step = false;
+  std::array<double, 3> three_step_orientation{5, 2.5, 1};
+  std::array<double, 3> three_step_outer_fmax{1, 3, 10};
   int strut_samples = 5;  ///< distance samples per strut for the report
+};
+
+/// One run of the 3-step strategy (ApproxOptions::three_step).
+struct StepReport {
+  EnergyWeights weights;  ///< as used (n_target set)
+  EnergyTerms start, end;
+  int nodes = 0;  ///< of the step's best model
+  std::uint64_t proposals = 0, accepted = 0;
+  double seconds = 0;
+  std::string status;
 };
 
 struct ApproxResult {
@@ -34,7 +52,9 @@ struct ApproxResult {
   std::optional<Voxelization> voxels;
   double b1 = 0;            ///< in input units
   int input_genus = 0, output_genus = -1, initial_genus = -1;
-  AnnealResult anneal;      ///< (anneal.best is left empty; see `model`)
+  AnnealResult anneal;      ///< (anneal.best is left empty; see `model`); with three_step the
+                            ///< runs merged, start and end under `weights`
+  std::vector<StepReport> steps;  ///< three_step only
   zome::CheckResult check;  ///< check_model of `model`
   Intersections intersections;
   DistanceReport distance_initial, distance_final;
