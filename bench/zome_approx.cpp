@@ -6,6 +6,7 @@
 //        and after the best similarity fit)
 #include <Eigen/Dense>
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -143,20 +144,32 @@ int main(int argc, char** argv) {
     const auto path = data(sc.file);
     if (!std::filesystem::exists(path)) continue;
     const PolyMesh mesh = read_mesh(path);
+    // "defaults": Section 9.6's weights; "close" (bunny): the closeness settings of
+    // docs/zome_approx.md (w_d 30, T_min 1e-3, N_target 384).
+    for (const bool close : {false, true})
     for (int threads : {1, 2}) {
+      if (close && std::string(sc.name) != "bunny") continue;
       ApproxOptions o;
       o.nodes = sc.nodes;
       if (!sc.nodes) o.b1 = 11.78;  // fertility: a scale whose voxelization keeps genus 4
       o.anneal.threads = threads;
       o.anneal.seed = 1;
       o.anneal.time_limit = seconds;
+      if (close) {
+        o.weights.w_distance = 30;
+        o.anneal.t_min = 1e-3;
+        o.weights.n_target = 384;
+      }
+      const std::clock_t cpu0 = std::clock();
       const ApproxResult r = approximate(mesh, o, Progress::none());
+      const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
       const DistanceReport struts = model_distance(r.model, mesh, 5, false);
-      std::printf("%s {\"mesh\": \"%s\", \"threads\": %d, \"b1\": %.6g, \"nodes0\": %zu, \"nodes\": %zu,"
+      std::printf("%s {\"mesh\": \"%s\", \"settings\": \"%s\", \"threads\": %d, \"cpu_seconds\": %.1f,"
+                  " \"b1\": %.6g, \"nodes0\": %zu, \"nodes\": %zu,"
                   " \"struts\": %zu, \"status\": \"%s\", \"proposals\": %llu, \"accepted\": %llu,"
                   " \"E0\": %.6g, \"E\": %.6g, \"rms\": %.5f, \"max\": %.5f, \"strut_rms\": %.5f,"
                   " \"strut_max\": %.5f, \"intersections\": %d, \"genus\": %d,\n   \"series\": [",
-                  first ? "" : ",", sc.name, threads, r.b1, r.initial.nodes.size(), r.model.nodes.size(),
+                  first ? "" : ",", sc.name, close ? "close" : "defaults", threads, cpu, r.b1, r.initial.nodes.size(), r.model.nodes.size(),
                   r.model.struts.size(), r.anneal.status.c_str(), (unsigned long long)r.anneal.proposals,
                   (unsigned long long)r.anneal.accepted, r.anneal.start.total, r.anneal.end.total,
                   r.distance_final.rms, r.distance_final.max, struts.rms, struts.max,
