@@ -146,8 +146,9 @@ int main(int argc, char** argv) {
     const PolyMesh mesh = read_mesh(path);
     // "defaults": Section 9.6's weights; "close" (bunny): the closeness settings of
     // docs/zome_approx.md (w_d 30, T_min 1e-3, N_target 384).
-    for (const bool close : {false, true})
-    for (int threads : {1, 2}) {
+    for (int run = 0; run < 4; ++run) {
+      const bool close = run >= 2;
+      const int threads = 1 + run % 2;
       if (close && std::string(sc.name) != "bunny") continue;
       ApproxOptions o;
       o.nodes = sc.nodes;
