@@ -5,7 +5,6 @@
 #include <csignal>
 #include <iomanip>
 #include <iostream>
-#include <map>
 #include <sstream>
 
 #include "cli.h"
@@ -23,6 +22,7 @@ using namespace facet::zome_approx;
 
 struct ApproxCmdOptions {
   std::string input, output, init, vef, obj, bom;
+  std::string schedule = "budget";
   ApproxOptions o;
   CommonOptions common;
 };
@@ -132,11 +132,11 @@ void register_zome_approx(CLI::App& app) {
   auto* alpha = s->add_option("--alpha", c->o.anneal.alpha, "Cooling factor per accepted move (--schedule accepted)")
                     ->capture_default_str();
   auto* schedule =
-      s->add_option("--schedule", c->o.anneal.schedule,
+      s->add_option("--schedule", c->schedule,
                     "budget: T0 -> T_min over the time limit / max proposals; accepted: T0 alpha^cnt "
                     "(Section 9.6; the default when --alpha is given)")
-          ->transform(CLI::CheckedTransformer(std::map<std::string, Schedule>{{"budget", Schedule::Budget},
-                                                                             {"accepted", Schedule::Accepted}}));
+          ->check(CLI::IsMember({"budget", "accepted"}))
+          ->capture_default_str();
   s->add_flag("--three-step", c->o.three_step,
               "Section 9.6's 3-step strategy: three runs (budget split), w_o x5, x2.5, x1 while the "
               "outer F_max grows x1, x3, x10, N_target = the previous run's N");
@@ -145,7 +145,8 @@ void register_zome_approx(CLI::App& app) {
   s->add_option("--max-proposals", c->o.anneal.max_proposals, "Stop after this many proposals (0: none)");
   add_common_options(*s, c->common);
   s->callback([c, alpha, schedule] {
-    if (alpha->count() && !schedule->count()) c->o.anneal.schedule = Schedule::Accepted;
+    const bool accepted = schedule->count() ? c->schedule == "accepted" : alpha->count() > 0;
+    c->o.anneal.schedule = accepted ? Schedule::Accepted : Schedule::Budget;
     run("zome approx", c->common, [&](json& report) { return run_approx(*c, report); });
   });
 }
