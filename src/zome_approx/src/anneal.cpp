@@ -97,7 +97,8 @@ std::string stop_reason(const AnnealOptions& o, bool converged, double seconds, 
 }
 
 /// T_i of Algorithm 9.1 (AnnealOptions::schedule). The budget share is updated by the monitor
-/// (thread 0, every 64 iterations), so one thread and a proposal budget stay reproducible.
+/// (thread 0, every 64 iterations), so one thread and a proposal budget without a time limit
+/// stay reproducible.
 class Cooling {
  public:
   Cooling(const AnnealOptions& o, double t0)
