@@ -22,6 +22,7 @@ using namespace facet::zome_approx;
 
 struct ApproxCmdOptions {
   std::string input, output, init, vef, obj, bom;
+  std::string schedule = "budget";
   ApproxOptions o;
   CommonOptions common;
 };
@@ -128,12 +129,24 @@ void register_zome_approx(CLI::App& app) {
   s->add_option("--outer-fmax", c->o.weights.outer.f_max, "Outer forbidden zone F_max")->capture_default_str();
   s->add_option("--t0", c->o.anneal.t0, "Initial temperature (0: 0.1 Stdev(dE), 9.6)")->capture_default_str();
   s->add_option("--t-min", c->o.anneal.t_min, "T_min")->capture_default_str();
-  s->add_option("--alpha", c->o.anneal.alpha, "Cooling factor per accepted move")->capture_default_str();
+  auto* alpha = s->add_option("--alpha", c->o.anneal.alpha, "Cooling factor per accepted move (--schedule accepted)")
+                    ->capture_default_str();
+  auto* schedule =
+      s->add_option("--schedule", c->schedule,
+                    "budget: T0 -> T_min over the time limit / max proposals; accepted: T0 alpha^cnt "
+                    "(Section 9.6; the default when --alpha is given)")
+          ->check(CLI::IsMember({"budget", "accepted"}))
+          ->capture_default_str();
+  s->add_flag("--three-step", c->o.three_step,
+              "Section 9.6's 3-step strategy: three runs (budget split), w_o x5, x2.5, x1 while the "
+              "outer F_max grows x1, x3, x10, N_target = the previous run's N");
   s->add_flag("!--allow-intersections", c->o.anneal.reject_intersections,
               "Do not reject moves whose faces intersect others (Section 9.6 as printed)");
   s->add_option("--max-proposals", c->o.anneal.max_proposals, "Stop after this many proposals (0: none)");
   add_common_options(*s, c->common);
-  s->callback([c] {
+  s->callback([c, alpha, schedule] {
+    const bool accepted = schedule->count() ? c->schedule == "accepted" : alpha->count() > 0;
+    c->o.anneal.schedule = accepted ? Schedule::Accepted : Schedule::Budget;
     run("zome approx", c->common, [&](json& report) { return run_approx(*c, report); });
   });
 }

@@ -2,8 +2,11 @@
 // threads, and the dissertation's own bunny (../shared/data/zome/bunny_zimmer2014.vef) measured
 // the same way after a best similarity fit to closed/bunny.obj. Prints JSON.
 // Usage: facet_bench_zome_approx [seconds per run = 300] [mesh names, default bunny elk fertility_10k]
+//        facet_bench_zome_approx measure MESH MODEL...  (strut distances of given models, as stored
+//        and after the best similarity fit)
 #include <Eigen/Dense>
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -101,9 +104,29 @@ zome::Similarity fit(const zome::ZomeModel& m, const PolyMesh& surface) {
   return best;
 }
 
+/// Strut-sample distances of each model to `mesh`: with its own transform and after fit().
+int measure(int argc, char** argv) {
+  const PolyMesh mesh = read_mesh(argv[2]);
+  std::printf("[\n");
+  for (int a = 3; a < argc; ++a) {
+    zome::ZomeModel m = zome::read_model(argv[a]);
+    const DistanceReport own = model_distance(m, mesh, 5, false);
+    m.transform = fit(m, mesh);
+    const DistanceReport fitted = model_distance(m, mesh, 5, false);
+    std::printf("%s {\"model\": \"%s\", \"nodes\": %zu, \"struts\": %zu, \"strut_rms\": %.5f,"
+                " \"strut_max\": %.5f, \"fitted_strut_rms\": %.5f, \"fitted_strut_max\": %.5f,"
+                " \"fitted_b0\": %.6g}\n",
+                a > 3 ? "," : "", argv[a], m.nodes.size(), m.struts.size(), own.rms, own.max, fitted.rms,
+                fitted.max, m.transform.scale);
+  }
+  std::printf("]\n");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 3 && argv[1] == std::string("measure")) return measure(argc, argv);
   const double seconds = argc > 1 ? std::atof(argv[1]) : 300;
   std::vector<Scene> scenes = {{"bunny", "closed/bunny.obj", 392},
                                {"elk", "closed/elk.off", 400},
@@ -121,20 +144,33 @@ int main(int argc, char** argv) {
     const auto path = data(sc.file);
     if (!std::filesystem::exists(path)) continue;
     const PolyMesh mesh = read_mesh(path);
-    for (int threads : {1, 2}) {
+    // "defaults": Section 9.6's weights; "close" (bunny): the closeness settings of
+    // docs/zome_approx.md (w_d 30, T_min 1e-3, N_target 384).
+    for (int run = 0; run < 4; ++run) {
+      const bool close = run >= 2;
+      const int threads = 1 + run % 2;
+      if (close && std::string(sc.name) != "bunny") continue;
       ApproxOptions o;
       o.nodes = sc.nodes;
       if (!sc.nodes) o.b1 = 11.78;  // fertility: a scale whose voxelization keeps genus 4
       o.anneal.threads = threads;
       o.anneal.seed = 1;
       o.anneal.time_limit = seconds;
+      if (close) {
+        o.weights.w_distance = 30;
+        o.anneal.t_min = 1e-3;
+        o.weights.n_target = 384;
+      }
+      const std::clock_t cpu0 = std::clock();
       const ApproxResult r = approximate(mesh, o, Progress::none());
+      const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
       const DistanceReport struts = model_distance(r.model, mesh, 5, false);
-      std::printf("%s {\"mesh\": \"%s\", \"threads\": %d, \"b1\": %.6g, \"nodes0\": %zu, \"nodes\": %zu,"
+      std::printf("%s {\"mesh\": \"%s\", \"settings\": \"%s\", \"threads\": %d, \"cpu_seconds\": %.1f,"
+                  " \"b1\": %.6g, \"nodes0\": %zu, \"nodes\": %zu,"
                   " \"struts\": %zu, \"status\": \"%s\", \"proposals\": %llu, \"accepted\": %llu,"
                   " \"E0\": %.6g, \"E\": %.6g, \"rms\": %.5f, \"max\": %.5f, \"strut_rms\": %.5f,"
                   " \"strut_max\": %.5f, \"intersections\": %d, \"genus\": %d,\n   \"series\": [",
-                  first ? "" : ",", sc.name, threads, r.b1, r.initial.nodes.size(), r.model.nodes.size(),
+                  first ? "" : ",", sc.name, close ? "close" : "defaults", threads, cpu, r.b1, r.initial.nodes.size(), r.model.nodes.size(),
                   r.model.struts.size(), r.anneal.status.c_str(), (unsigned long long)r.anneal.proposals,
                   (unsigned long long)r.anneal.accepted, r.anneal.start.total, r.anneal.end.total,
                   r.distance_final.rms, r.distance_final.max, struts.rms, struts.max,
