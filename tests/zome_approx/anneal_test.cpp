@@ -121,7 +121,9 @@ TEST(ZomeApproxAnneal, ThreeStepStrategy) {
   for (int k = 0; k < 3; ++k) {
     EXPECT_DOUBLE_EQ(r.steps[k].weights.w_orientation, o.weights.w_orientation * o.three_step_orientation[k]);
     EXPECT_DOUBLE_EQ(r.steps[k].weights.outer.f_max, o.weights.outer.f_max * o.three_step_outer_fmax[k]);
-    if (k > 0) EXPECT_EQ(r.steps[k].weights.n_target, double(r.steps[k - 1].nodes));
+    if (k > 0) {
+      EXPECT_EQ(r.steps[k].weights.n_target, double(r.steps[k - 1].nodes));
+    }
     EXPECT_NEAR(double(r.steps[k].proposals), 30000, 64);  // the stop test runs every 64 proposals
     proposals += r.steps[k].proposals;
   }
