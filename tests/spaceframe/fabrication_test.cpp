@@ -40,7 +40,7 @@ TEST(SpaceFrameFabrication, NamesCoincidentNodesAndZeroLengthStruts) {
   SpaceFrameResult r = hemisphere_frame(mesh);
   FabricationLimits lim;
   lim.min_node_distance = 1e-4;
-  const FabricationReport clean = verify_space_frame(mesh, r.dual, r.dual_face_vertex, r.struts, lim);
+  const FabricationReport clean = verify_space_frame(mesh, r.dual, r.struts, lim);
   EXPECT_TRUE(clean.buildable()) << clean.summary();
 
   // Two adjacent nodes of the first dual face 1e-9 apart (not one node).
@@ -51,7 +51,7 @@ TEST(SpaceFrameFabrication, NamesCoincidentNodesAndZeroLengthStruts) {
   const auto [vi, nj] = r.struts[5];
   const auto& pv = mesh.point(PolyMesh::VertexHandle(vi));
   bad.points[nj] = Vec3(pv[0], pv[1], pv[2]);
-  const FabricationReport f = verify_space_frame(mesh, bad, r.dual_face_vertex, r.struts, lim);
+  const FabricationReport f = verify_space_frame(mesh, bad, r.struts, lim);
   const int nv = static_cast<int>(mesh.n_vertices());
   const auto& nodes = condition(f, "distinct_nodes");
   ASSERT_GE(nodes.elements.size(), 2u);

@@ -17,6 +17,7 @@
 #include "facet/spaceframe/detail/interlayer.h"
 #include "facet/spaceframe/layer_intersections.h"
 #include "facet/spaceframe/spaceframe.h"
+#include "facet/spaceframe/verify_layers.h"
 #include "facet/vtpi/terms.h"
 #include "test_support.h"
 
@@ -411,6 +412,17 @@ TEST(SpaceFrame, SeparationLoopRemovesStrutHits) {
   const auto before = check_layer_intersections(mesh, plain.dual, plain.dual_face_vertex, plain.struts);
   ASSERT_GT(before.face_pairs + before.strut_hits, 0) << "the design no longer needs the loop";
   EXPECT_EQ(before.pairs.size(), static_cast<std::size_t>(before.face_pairs + before.strut_hits));
+  // The fabrication check's own test (verify_layers.h) finds the same pairs.
+  std::vector<Vec3> pv;
+  for (auto v : mesh.vertices()) pv.push_back(to_eigen(mesh.point(v)));
+  std::vector<std::array<int, 3>> tris;
+  for (auto f : mesh.faces()) {
+    const auto c = face_vertex_ids(mesh, f);
+    tris.push_back({c[0], c[1], c[2]});
+  }
+  const auto own = verify_layer_clearance(pv, tris, plain.dual.points, plain.dual.faces, plain.struts);
+  EXPECT_EQ(static_cast<long>(own.face_triangle.size()), before.face_pairs);
+  EXPECT_EQ(static_cast<long>(own.strut_triangle.size() + own.strut_face.size()), before.strut_hits);
   o.separation_rounds = 8;
   const auto r = build_space_frame(mesh, o, Progress::none());
   expect_valid_frame(mesh, r, "separated roof", false);
@@ -418,6 +430,20 @@ TEST(SpaceFrame, SeparationLoopRemovesStrutHits) {
   EXPECT_GT(r.separation_rows, 0);
   EXPECT_EQ(r.separation_pairs_first, static_cast<long>(before.pairs.size()));
   EXPECT_EQ(r.separation_pairs_last, 0);
+}
+
+// The command on the same roof without the separation rounds: the fabrication check of the
+// written files (verify_layers.h) refuses the frame with exit 1, naming the struts, and leaves
+// no frame behind.
+TEST(SpaceFrameCli, StrutsThroughDualFacesExitOneNamingThem) {
+  facet::test::TempDir dir;
+  write_mesh(dir / "roof.obj", jittered_roof(10, 0.1, 0.45, 0.02, 5));
+  const auto out = dir / "frame";
+  const auto res = facet::test::run_cli("spaceframe '" + (dir / "roof.obj").string() + "' -o '" +
+                                        out.string() + "' --offset 0.08 --separation-rounds 0 --quiet");
+  EXPECT_EQ(res.exit_code, 1) << res.output;
+  EXPECT_NE(res.output.find("struts_clear ("), std::string::npos) << res.output;
+  EXPECT_FALSE(std::filesystem::exists(out / "dual.obj"));
 }
 
 // Where no separation row can be added (a strut that leaves its primal vertex behind the plane

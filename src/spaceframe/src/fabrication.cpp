@@ -11,8 +11,8 @@
 #include "facet/core/geometry.h"
 #include "facet/core/metrics.h"
 #include "facet/core/self_intersections.h"
-#include "facet/spaceframe/layer_intersections.h"
 #include "facet/spaceframe/spaceframe.h"
+#include "facet/spaceframe/verify_layers.h"
 
 namespace facet::spaceframe {
 
@@ -90,7 +90,6 @@ CuttingList cutting_list(const PolyMesh& primal, const std::vector<Vec3>& dual_p
 }
 
 FabricationReport verify_space_frame(const PolyMesh& primal, const PolygonSoup& dual,
-                                     const std::vector<int>& dual_face_vertex,
                                      const std::vector<std::array<int, 2>>& struts,
                                      const FabricationLimits& lim) {
   FabricationReport r;
@@ -156,13 +155,19 @@ FabricationReport verify_space_frame(const PolyMesh& primal, const PolygonSoup& 
     r.add("no_dual_self_intersections", "no two dual faces intersect except where they meet",
           "face_pair", pairs, 2);
   }
-  const LayerIntersections li = check_layer_intersections(primal, dual, dual_face_vertex, struts);
-  std::vector<long> faces, hit;
-  std::set<long> hit_struts;
-  for (const auto& pr : li.pairs) {
-    if (pr.kind == LayerIntersections::Pair::DualFacePrimalTriangle) faces.push_back(pr.a), faces.push_back(pr.b);
-    else hit_struts.insert(pr.a);
+  // The layers and the struts: verify_layers.cpp, not the separation rounds' test.
+  std::vector<std::array<int, 3>> triangles;
+  for (auto f : primal.faces()) {
+    const std::vector<int> c = face_vertex_ids(primal, f);
+    triangles.push_back({c[0], c[1], c[2]});
   }
+  const LayerClearance lc =
+      verify_layer_clearance(primal_points(primal), triangles, dual.points, dual.faces, struts);
+  std::vector<long> faces;
+  for (const auto& [f, t] : lc.face_triangle) faces.push_back(f), faces.push_back(t);
+  std::set<long> hit_struts;
+  for (const auto* v : {&lc.strut_triangle, &lc.strut_face})
+    for (const auto& pr : *v) hit_struts.insert(pr[0]);
   r.add("layers_apart", "no dual face intersects a primal triangle", "dual_face_primal_triangle", faces, 2);
   r.add("struts_clear", "no strut passes through a face of either layer", "strut",
         std::vector<long>(hit_struts.begin(), hit_struts.end()));

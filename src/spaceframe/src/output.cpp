@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <ostream>
 
 #include "facet/core/errors.h"
@@ -72,6 +73,23 @@ void write_cutting_list(const SpaceFrameFiles& f, const CuttingList& cuts) {
   });
 }
 
+/// The struts as written to struts.csv: (primal node, dual node - primal count) per row.
+std::vector<std::array<int, 2>> read_struts_csv(const fs::path& path, int nv, int nd) {
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line))
+    throw SolverError("spaceframe: cannot read the written " + path.string());
+  std::vector<std::array<int, 2>> struts;
+  while (std::getline(in, line)) {
+    long id = 0, a = 0, b = 0;
+    if (std::sscanf(line.c_str(), "%ld,%ld,%ld,", &id, &a, &b) != 3 || id != static_cast<long>(struts.size()) ||
+        a < 0 || a >= nv || b < nv || b >= nv + nd)
+      throw SolverError("spaceframe: " + path.string() + ": bad strut row " + line);
+    struts.push_back({static_cast<int>(a), static_cast<int>(b - nv)});
+  }
+  return struts;
+}
+
 }  // namespace
 
 SpaceFrameFiles::SpaceFrameFiles(const fs::path& dir)
@@ -118,7 +136,12 @@ FileVerification verify_space_frame_files(const SpaceFrameFiles& f, BoundaryMode
   }
   v.dual_face_planarity = summarize(pl);
   v.inequalities = evaluate_inequalities(primal, dual.points, constraint_tolerance);
-  v.fabrication = verify_space_frame(primal, dual, layout.face_vertex, layout.struts, limits);
+  // The struts as the cutting list names them (the layout only checks the counts).
+  const std::vector<std::array<int, 2>> struts = read_struts_csv(
+      f.struts_csv, static_cast<int>(primal.n_vertices()), static_cast<int>(dual.points.size()));
+  if (struts.size() != layout.struts.size())
+    throw SolverError("spaceframe: the written struts.csv does not match the input's strut count");
+  v.fabrication = verify_space_frame(primal, dual, struts, limits);
   for (auto& c : v.fabrication.conditions)
     c.allowed = std::find(allowed.begin(), allowed.end(), c.name) != allowed.end();
   char buf[200];

@@ -54,14 +54,14 @@ struct FabricationLimits {
   double planarity_tolerance = 1e-9;
 };
 
-/// The fabrication conditions of a space frame, recomputed from its coordinates (core's
-/// planarity measure and exact self-intersection test; CGAL layer test of
-/// check_layer_intersections): "planar_dual_faces" (face), "simple_dual_faces" (face),
-/// "no_dual_self_intersections" (face_pair), "layers_apart" (dual face / primal triangle pairs
-/// and strut hits, as pairs), "distinct_nodes" (node_pair, dual node ids as in nodes.csv),
-/// "strut_length" (strut, ids as in struts.csv).
+/// The fabrication conditions of a space frame, recomputed from its coordinates with code that
+/// the algorithm does not use (core's planarity measure and exact self-intersection test for the
+/// dual layer, verify_layer_clearance() for the layers and struts): "planar_dual_faces" (face),
+/// "simple_dual_faces" (face), "no_dual_self_intersections" (face_pair), "layers_apart" (dual
+/// face / primal triangle pairs), "struts_clear" (strut), "distinct_nodes" (node_pair, dual node
+/// ids as in nodes.csv), "strut_length" (strut, ids as in struts.csv). `struts`: (primal vertex,
+/// dual point).
 FabricationReport verify_space_frame(const PolyMesh& primal, const PolygonSoup& dual,
-                                     const std::vector<int>& dual_face_vertex,
                                      const std::vector<std::array<int, 2>>& struts,
                                      const FabricationLimits& limits);
 

@@ -1,7 +1,7 @@
 #pragma once
 // The exact inter-layer intersection test of a space frame (Chapter 5), from coordinates alone:
-// used by the separation rounds of build_space_frame() and by the fabrication check
-// (verify_space_frame()), and independent of the solver.
+// the test of the separation rounds of build_space_frame() (and of their repair of the dual
+// layer's self-intersections). The fabrication check does not use it: verify_layers.h.
 #include <array>
 #include <string>
 #include <vector>

@@ -30,8 +30,8 @@ struct FileVerification {
   FabricationReport fabrication;                 ///< verify_space_frame() of the files
   std::string problem;  ///< first failed check in words (planarity, inequality, fabrication); "" if none
 };
-/// Reads primal.obj and dual.obj back; throws SolverError if their element counts do not match
-/// dual_layout(primal, mode). Fabrication conditions listed in `allowed` are marked allowed.
+/// Reads primal.obj, dual.obj and struts.csv back; throws SolverError if their element counts
+/// do not match dual_layout(primal, mode). Fabrication conditions listed in `allowed` are marked allowed.
 FileVerification verify_space_frame_files(const SpaceFrameFiles& files, BoundaryMode mode,
                                           double constraint_tolerance, const FabricationLimits& limits,
                                           const std::vector<std::string>& allowed);
