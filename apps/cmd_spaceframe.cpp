@@ -30,7 +30,7 @@ struct SpaceFrameCli {
   double min_strut_fraction = spaceframe::FabricationLimits{}.min_strut_fraction;
   bool no_warm_start = false, no_vertex = false, no_face = false, no_edge = false,
        all_edge_rows = false, no_merge = false, allow_self_intersections = false,
-       allow_close_nodes = false, allow_short_struts = false;
+       allow_close_nodes = false, allow_short_struts = false, no_dual_repair = false;
 };
 
 /// The library's options from the parsed flags.
@@ -44,6 +44,7 @@ spaceframe::SpaceFrameOptions library_options(SpaceFrameCli& c) {
   o.edge_active_set = !c.all_edge_rows;
   o.warm_start = !c.no_warm_start;
   o.merge = !c.no_merge;
+  o.repair_dual_faces = !c.no_dual_repair;
   o.boundary = c.boundary == "open" ? spaceframe::BoundaryMode::Open : spaceframe::BoundaryMode::Closed;
   return o;
 }
@@ -201,6 +202,9 @@ void register_spaceframe(CLI::App& app) {
   sub->add_option("--merge-fraction", c->o.merge_fraction,
                   "Merge threshold as a fraction of the mean primal edge (when --merge-close is 0)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--merge-passes", c->o.merge_passes,
+                  "Re-solves after merging: nodes a re-solve brings closer than the threshold are merged too")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_flag("--no-merge", c->no_merge, "Do not merge close nodes (Section 5.2); they then fail distinct_nodes");
   sub->add_option("--node-diameter", c->cut.node_diameter,
                   "Ball node diameter (input units): cut lengths lose sqrt(R^2 - r^2) per end (0: none)")
@@ -219,6 +223,21 @@ void register_spaceframe(CLI::App& app) {
   sub->add_flag("--allow-short-struts", c->allow_short_struts, "Accept struts shorter than --min-strut-fraction of the mean");
   sub->add_option("--separation-rounds", c->o.separation_rounds,
                   "Re-solves with separation rows for the pairs the exact intersection test finds (0: off)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_flag("--no-dual-repair", c->no_dual_repair,
+                "Do not repair non-simple and intersecting dual faces (star-shape rows and re-solves)");
+  sub->add_option("--star-margin", c->o.star_margin,
+                  "Star-shape rows of a repaired dual face: fan triangles at least this fraction of "
+                  "their value at the preferred positions")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--star-margin-step", c->o.star_margin_step,
+                  "Added to a face's star margin each time it offends again")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--repair-fairing", c->o.repair_fairing,
+                  "Local E_fair weight on the nodes of non-simple and intersecting dual faces (0: none)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--repair-growth", c->o.repair_growth,
+                  "Factor on a node's local E_fair each time its face offends again")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_option("--separation-margin", c->o.separation_margin,
                   "Margin of the separation rows, as a fraction of the offset")

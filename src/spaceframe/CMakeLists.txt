@@ -3,4 +3,4 @@
 file(GLOB FACET_SPACEFRAME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(facet_spaceframe ${FACET_SPACEFRAME_SOURCES})
 target_include_directories(facet_spaceframe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(facet_spaceframe PUBLIC facet_vtpi PRIVATE CGAL::CGAL facet_warnings)
+target_link_libraries(facet_spaceframe PUBLIC facet_vtpi PRIVATE facet_planar CGAL::CGAL facet_warnings)

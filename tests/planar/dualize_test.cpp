@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <random>
 
 #include "facet/core/fabrication.h"
 #include "facet/core/generators.h"
@@ -11,6 +12,7 @@
 #include "facet/core/stats.h"
 #include "facet/core/self_intersections.h"
 #include "facet/planar/dualize.h"
+#include "facet/planar/dualize_star.h"
 #include "facet/planar/planarize.h"
 #include "test_support.h"
 
@@ -269,4 +271,29 @@ TEST(DualizeCli, BowTiesExitOneNamingTheFacesOrAreRepaired) {
   const SelfIntersections si = count_self_intersections(read_mesh(dir / "c.obj"));
   EXPECT_EQ(si.non_simple_faces, 0);
   EXPECT_EQ(si.face_pairs, 0);
+}
+
+// The star-shape rows of the dual-face repair (dualize and spaceframe): exact Jacobian and
+// Hessian against finite differences, and the value d . ((x_a - c) x (x_b - c)).
+TEST(DualizeStarRows, DerivativesAndValue) {
+  const vtpi::Layout l{6, 2, 0};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<> u(-1, 1);
+  std::vector<planar::detail::StarFaceRow> rows;
+  for (int k = 0; k < 8; ++k)
+    rows.push_back({k % 6, (k + 2) % 6, {u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, 0.0});
+  planar::detail::StarFaceConstraints c(l, rows);
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<double> x(l.size());
+    for (auto& v : x) v = u(rng);
+    const auto e = vtpi::check_block(c, x);
+    EXPECT_LT(e.gradient, 1e-6);
+    EXPECT_LT(e.hessian, 1e-6);
+    std::vector<double> g(c.rows());
+    c.eval(x.data(), g.data());
+    const auto& w = rows[1];
+    const Eigen::Vector3d a(x[l.point(w.a)] - w.centre[0], x[l.point(w.a) + 1] - w.centre[1], x[l.point(w.a) + 2] - w.centre[2]);
+    const Eigen::Vector3d b(x[l.point(w.b)] - w.centre[0], x[l.point(w.b) + 1] - w.centre[1], x[l.point(w.b) + 2] - w.centre[2]);
+    EXPECT_NEAR(g[1], Eigen::Vector3d(w.direction[0], w.direction[1], w.direction[2]).dot(a.cross(b)), 1e-14);
+  }
 }

@@ -457,8 +457,10 @@ TEST(SpaceFrame, SeparationLoopFailsCleanlyAndSaysWhere) {
   o.offset = 0.08;
   o.boundary = BoundaryMode::Open;
   // The solver path of the loop's failure (the warm-started lazy rounds reach another local
-  // optimum of this roof, which the loop does separate).
+  // optimum of this roof, which the loop does separate; so does the repair of the dual faces,
+  // whose local fairing leads the re-solves elsewhere).
   o.warm_start = false;
+  o.repair_dual_faces = false;
   const auto r = build_space_frame(mesh, o, Progress::none());
   EXPECT_FALSE(r.success);
   EXPECT_GT(r.separation_pairs_last, 0);
@@ -708,16 +710,16 @@ TEST(SpaceFrameCli, ExitCodes) {
   write_polygon_soup(dir / "bowl.obj", soup);
   res = facet::test::run_cli("spaceframe '" + (dir / "bowl.obj").string() + "' -o '" +
                              (dir / "c").string() + "' --offset 1.5 --boundary open --quiet");
-  // The faces collapse; the default merge makes each one node, and the fabrication check of the
-  // files names them as faces that are no polygons (with --no-merge the solver's planarity test
+  // The faces collapse; the merge does not make a face one node (no panel), so the close nodes
+  // stay and the command fails naming a vertex where the offset is too large: a collapsed face
+  // (planarity) or the re-solve's infeasible plane (with --no-merge the solver's planarity test
   // says where the offset is too large).
   EXPECT_EQ(res.exit_code, 1) << res.output;
-  EXPECT_NE(res.output.find("simple_dual_faces ("), std::string::npos) << res.output;
+  EXPECT_NE(res.output.find("vertex "), std::string::npos) << res.output;
   std::ifstream rep(dir / "c" / "report.json");
   const std::string text((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"status\": \"failed\""), std::string::npos);
-  EXPECT_NE(text.find("\"reason\": \"spaceframe: 1 fabrication condition fails: simple_dual_faces"),
-            std::string::npos) << text.substr(0, 400);
+  EXPECT_FALSE(std::filesystem::exists(dir / "c" / "dual.obj"));
   res = facet::test::run_cli("spaceframe '" + (dir / "bowl.obj").string() + "' -o '" +
                              (dir / "d").string() + "' --offset 1.5 --boundary open --no-merge --quiet");
   EXPECT_EQ(res.exit_code, 1) << res.output;

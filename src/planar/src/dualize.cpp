@@ -14,7 +14,7 @@
 #include "facet/core/self_intersections.h"
 #include "facet/planar/planarize.h"
 #include "facet/vtpi/terms.h"
-#include "dualize_star.h"
+#include "facet/planar/dualize_star.h"
 
 namespace facet::planar {
 

@@ -1,4 +1,4 @@
-#include "dualize_star.h"
+#include "facet/planar/dualize_star.h"
 
 #include <algorithm>
 

@@ -2,8 +2,10 @@
 // preferred positions offset by H from the primal layer, the Section 3.2 energies, C_int and
 // C_norm, the Section 5.1 inter-layer inequalities and the separation rows of the outer loop.
 #include <algorithm>
+#include <map>
 #include <numeric>
 
+#include "facet/planar/dualize_star.h"
 #include "facet/vtpi/terms.h"
 #include "frame_steps.h"
 
@@ -23,6 +25,47 @@ struct Assembly {
   int pt(int j) const { return g.point_of(cls, npts, j); }
 };
 
+
+/// Preferred position of node id j: its triangle's centroid offset by H along the triangle
+/// normal; a boundary edge node: the edge midpoint + H x the edge normal (the mean of the two
+/// vertex normals); a corner node: its vertex + H x the vertex normal.
+Vec3 preferred_node(const Geometry& g, double H, int j) {
+  if (j < g.nf) return g.c[j] + H * g.m[j];
+  if (j < g.layout.corner_id(0)) {
+    const auto& e = g.layout.edge_nodes[j - g.nf];
+    return 0.5 * (g.p[e[0]] + g.p[e[1]]) + H * (g.vn[e[0]] + g.vn[e[1]]).normalized();
+  }
+  const int v = g.layout.corner_nodes[j - g.layout.corner_id(0)];
+  return g.p[v] + H * g.vn[v];
+}
+
+/// Star-shape rows (planar::detail::StarFaceConstraints) of the faces in sep->star: for each
+/// pair of consecutive nodes on distinct points, the fan triangle from the mean c of the face's
+/// preferred node positions positively oriented along the vertex normal, at least the face's
+/// margin times its value at the preferred positions. The projection along the vertex normal
+/// is one-to-one on the face's plane (its normal stays near the vertex normal), so a face whose
+/// fan triangles are all positive and wind once around c is a simple polygon.
+void add_star_rows(const Assembly& s, double H, const Separation* sep) {
+  if (!sep || sep->star.empty()) return;
+  const Geometry& g = s.g;
+  std::vector<planar::detail::StarFaceRow> rows;
+  for (const auto& [f, margin] : sep->star) {
+    const auto& cyc = g.dual_faces[f];
+    const Vec3 d = g.vn[g.dual_face_vertex[f]];
+    Vec3 c = Vec3::Zero();
+    for (int j : cyc) c += preferred_node(g, H, j);
+    c /= static_cast<double>(cyc.size());
+    for (std::size_t k = 0; k < cyc.size(); ++k) {
+      const int ja = cyc[k], jb = cyc[(k + 1) % cyc.size()];
+      if (s.pt(ja) == s.pt(jb)) continue;  // merged: no edge
+      const Vec3 qa = preferred_node(g, H, ja) - c, qb = preferred_node(g, H, jb) - c;
+      rows.push_back({s.pt(ja), s.pt(jb), arr(c), arr(d), margin * std::max(0.0, d.dot(qa.cross(qb)))});
+      s.a.row_keys.push_back({7, f, static_cast<long long>(k)});
+    }
+  }
+  s.a.star = std::make_shared<planar::detail::StarFaceConstraints>(s.l, std::move(rows));
+  s.a.prob.add_constraint(s.a.star);
+}
 
 /// The start point: the last solution `start` (node classes `prev_cls`, averaged per new class)
 /// or the preferred positions, the vertex normals and the offset H.
@@ -149,10 +192,11 @@ void add_separation_rows(const Assembly& s, const SpaceFrameOptions& o, double H
 
 }
 
-/// The Section 3.2 energies with the options' weights.
+/// The Section 3.2 energies with the options' weights, and the repair's local E_fair on the
+/// nodes in sep->fair (the same rows, each with its node's weight).
 void add_terms(const Assembly& s, const SpaceFrameOptions& o, double H,
                const std::vector<std::array<double, 3>>& pref_arr,
-               const std::vector<std::array<double, 3>>& normals) {
+               const std::vector<std::array<double, 3>>& normals, const Separation* sep) {
   const Geometry& g = s.g;
   const Layout& l = s.l;
   Problem& prob = s.a.prob;
@@ -161,7 +205,8 @@ void add_terms(const Assembly& s, const SpaceFrameOptions& o, double H,
   prob.add_term(make_position_term(l, pref_arr), o.weights.pos);
   if (o.weights.norm != 0) prob.add_term(std::make_shared<NormalTerm>(l, normals), o.weights.norm);
   if (o.weights.off != 0) prob.add_term(std::make_shared<OffsetTerm>(l, std::vector<double>(g.nv, H)), o.weights.off);
-  if (o.weights.fair != 0) {
+  const bool local = sep && !sep->fair.empty();
+  if (o.weights.fair != 0 || local) {
     // Dual edges: across every primal edge (incl. boundary edge node - its triangle's node) and,
     // closed, the border edges corner node - boundary edge node.
     std::set<std::pair<int, int>> de;
@@ -174,7 +219,21 @@ void add_terms(const Assembly& s, const SpaceFrameOptions& o, double H,
         add(pt(g.layout.corner_id(static_cast<int>(k))), pt(en));
     std::vector<std::vector<int>> nb(total);
     for (const auto& [u, w] : de) nb[u].push_back(w), nb[w].push_back(u);
-    prob.add_term(make_fairness_term(l, nb), o.weights.fair);
+    if (o.weights.fair != 0) prob.add_term(make_fairness_term(l, nb), o.weights.fair);
+    if (local) {
+      std::map<int, double> weight;  // point -> local weight (the largest of its nodes')
+      for (const auto& [j, w] : sep->fair) weight[pt(j)] = std::max(weight[pt(j)], w);
+      std::vector<PointLeastSquares::Row> rows;
+      for (const auto& [k, w] : weight) {
+        if (nb[k].empty()) continue;
+        PointLeastSquares::Row r;
+        r.coeffs.push_back({k, 1.0});
+        for (int q : nb[k]) r.coeffs.push_back({q, -1.0 / static_cast<double>(nb[k].size())});
+        r.weight = w;
+        rows.push_back(std::move(r));
+      }
+      prob.add_term(std::make_shared<PointLeastSquares>("local_fairness", l, std::move(rows)), 1.0);
+    }
   }
   if (o.weights.smo != 0) prob.add_term(std::make_shared<SmoothnessTerm>(l, g.ring), o.weights.smo);
 }
@@ -193,24 +252,12 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
   const int n_nodes = g.nf + g.extra;
   const Assembly step{g, cls, npts, l, a};
   auto pt = [&step](int j) { return step.pt(j); };
-  // Preferred node positions: centroids offset by H along the triangle normal (averaged per
-  // class); boundary edge nodes: edge midpoint + H x edge normal (the mean of the two vertex
-  // normals); corner nodes: vertex + H x vertex normal.
+  // Preferred node positions (preferred_node), averaged per class.
   std::vector<Vec3> pref(total, Vec3::Zero());
   std::vector<int> count(total, 0);
   std::set<std::pair<int, int>> inc_set;
   for (int j = 0; j < n_nodes; ++j) {
-    Vec3 q;
-    if (j < g.nf) {
-      q = g.c[j] + H * g.m[j];
-    } else if (j < g.layout.corner_id(0)) {
-      const auto& e = g.layout.edge_nodes[j - g.nf];
-      q = 0.5 * (g.p[e[0]] + g.p[e[1]]) + H * (g.vn[e[0]] + g.vn[e[1]]).normalized();
-    } else {
-      const int v = g.layout.corner_nodes[j - g.layout.corner_id(0)];
-      q = g.p[v] + H * g.vn[v];
-    }
-    pref[pt(j)] += q;
+    pref[pt(j)] += preferred_node(g, H, j);
     ++count[pt(j)];
     for (int i : g.planes_of(j)) inc_set.insert({i, pt(j)});
   }
@@ -227,7 +274,8 @@ Assembled assemble(const Geometry& g, const std::vector<int>& cls, int npts,
   prob.add_constraint(std::make_shared<UnitNormalConstraints>(l));
   add_interlayer_rows(step, o, clearance, edge_mask);
   add_separation_rows(step, o, H, sep);
-  add_terms(step, o, H, pref_arr, normals);
+  add_star_rows(step, H, sep);
+  add_terms(step, o, H, pref_arr, normals, sep);
   return a;
 }
 

@@ -68,6 +68,7 @@ struct Assembled {
   std::shared_ptr<EdgeIntersectionConstraints> edge;
   std::shared_ptr<PlaneSideConstraints> separation;     ///< outer-loop rows (may be null)
   std::shared_ptr<VertexIntersectionConstraints> front;  ///< outer-loop rows (may be null)
+  std::shared_ptr<const vtpi::ConstraintBlock> star;     ///< star-shape rows (may be null)
   std::vector<int> edge_ids;                ///< input edge index per edge row
   /// Per vertex-family row: {node id, triangle whose plane the node is in front of}.
   std::vector<std::array<int, 2>> vertex_rows;
@@ -93,6 +94,11 @@ struct Separation {
   };
   std::set<Side> side;
   std::set<int> prism;  ///< triangles whose node stays inside the triangle's prism (3 rows each)
+  /// Dual faces (index into Geometry::dual_faces) with star-shape rows, and their margin (a
+  /// fraction of each row's value at the preferred positions).
+  std::map<int, double> star;
+  /// Dual nodes (node ids) with a local E_fair weight (the repair of intersecting dual faces).
+  std::map<int, double> fair;
   std::size_t rows() const { return side.size() + 3 * prism.size(); }
 };
 
@@ -164,6 +170,13 @@ std::size_t add_separation(const Geometry& g, const vtpi::Layout& l, const std::
                            const LayerIntersections& li,
                            const std::vector<std::array<int, 2>>& struts, Separation& sep);
 
+/// The repair of the dual faces the test found not simple or intersecting another (both of a
+/// pair): star-shape rows on the non-simple ones (new faces get `star_margin`, faces that had
+/// rows `star_margin_step` more) and local E_fair on the nodes of all of them (`repair_fairing`,
+/// times `repair_growth` for nodes that had it). Returns the faces repaired.
+std::size_t add_dual_repair(const Geometry& g, const LayerIntersections& li, const SpaceFrameOptions& o,
+                            Separation& sep);
+
 /// The outer loop on the exact intersection test: solve (edge rows lazily), project,
 /// test the layers with CGAL's exact predicates, add separation rows for the intersecting pairs
 /// and re-solve from the last solution, until no pair is left, no row can be added, or
@@ -175,6 +188,8 @@ struct Separated {
   int separation_rounds = 0;       ///< re-solves made for separation
   long pairs_first = 0;            ///< inter-layer pairs after the first solve
   long pairs_last = 0;             ///< after the last solve
+  long dual_defects_first = 0;     ///< non-simple dual faces + dual face pairs, first solve
+  long dual_defects_last = 0;      ///< after the last solve
   std::vector<std::string> examples;  ///< of the pairs left after the last solve
   bool ok = false;                 ///< the last solve is usable
 };
@@ -199,15 +214,23 @@ struct NodeClasses {
   std::vector<int> rep, cls;
   int npts = 0;
   int merged = 0;  ///< nodes represented by another
+  bool changed = false;  ///< some classes were merged (rep, cls and npts filled)
+  /// Close pairs (node ids) left apart: merging them would leave a dual face < 3 nodes.
+  std::vector<std::array<int, 2>> refused;
 };
-/// Empty `rep` when no two nodes are that close.
-NodeClasses merge_classes(const Geometry& g, const vtpi::Layout& l, const std::vector<double>& x,
-                          double s, double threshold);
+/// Empty `rep` (changed false) when no classes were merged.
+/// `cls`: the current classes of the triangle nodes (x in layout l); nodes already one point
+/// stay together, so the classes only grow. Pairs are merged shortest first, and none whose
+/// merging would leave a dual face fewer than 3 distinct nodes (such a face is no panel).
+NodeClasses merge_classes(const Geometry& g, const vtpi::Layout& l, const std::vector<int>& cls,
+                          const std::vector<double>& x, double s, double threshold);
 
 /// Section 5.2's merging for the boundary edge nodes: a boundary edge node closer than
 /// `threshold` to the node of its triangle becomes that node (same coordinates, node_class the
 /// triangle's representative). It stays on its planes: the triangle's node lies on the planes
-/// of all three corners, the edge's two ends among them. Returns the number snapped.
+/// of all three corners, the edge's two ends among them. Then a corner node closer than
+/// `threshold` to one of its edge nodes becomes that node (which lies on the corner's plane).
+/// Returns the number snapped.
 int snap_boundary_edge_nodes(const Geometry& g, double threshold, SpaceFrameResult& res);
 
 /// Minimum of each Section 5.1 family at x (solver variables), in input units.

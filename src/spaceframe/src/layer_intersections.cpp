@@ -99,7 +99,10 @@ LayerIntersections check_layer_intersections(const PolyMesh& primal, const Polyg
     while (c.size() > 1 && c.front() == c.back()) c.pop_back();
     for (int w : c) faces_at_point[w].insert(static_cast<int>(f));
     std::vector<std::array<int, 3>> tris;
-    if (!triangulate_planar_polygon(wp_vec, c, tris)) ++out.non_simple_dual_faces;
+    if (!triangulate_planar_polygon(wp_vec, c, tris)) {
+      ++out.non_simple_dual_faces;
+      out.non_simple.push_back(static_cast<int>(f));
+    }
     face_tris.push_back(tris);
     for (const auto& t : tris) {
       const P3 &a = wp[t[0]], &b = wp[t[1]], &d = wp[t[2]];
@@ -180,8 +183,11 @@ LayerIntersections check_layer_intersections(const PolyMesh& primal, const Polyg
 
   // 3. The dual layer against itself.
   const auto self = dual_self_intersections(wp, face_tris);
-  for (const auto& [f, g, point] : self)
+  for (const auto& [f, g, point] : self) {
     example(dual_name(f) + " x " + dual_name(g) + " (dual layer self-intersection) near " + at(point));
+    out.self_pairs.push_back({std::min(f, g), std::max(f, g)});
+  }
+  std::sort(out.self_pairs.begin(), out.self_pairs.end());
   out.dual_self_pairs = static_cast<long>(self.size());
   return out;
 }

@@ -19,6 +19,10 @@ json options_json(const SpaceFrameOptions& o, const CuttingOptions& cut) {
                 {"strut_diameter", cut.strut_diameter}, {"length_tolerance", cut.length_tolerance},
                 {"separation_rounds", o.separation_rounds}, {"warm_start", o.warm_start},
                 {"separation_margin", o.separation_margin},
+                {"repair_dual_faces", o.repair_dual_faces}, {"star_margin", o.star_margin},
+                {"merge_passes", o.merge_passes}, {"repair_fairing", o.repair_fairing},
+                {"repair_growth", o.repair_growth},
+                {"star_margin_step", o.star_margin_step},
                 {"planarity_tolerance", o.planarity_tolerance}, {"tolerance", o.solver.tolerance},
                 {"constraint_tolerance", o.solver.constraint_tolerance},
                 {"max_iterations", o.solver.max_iterations}, {"time_limit", o.solver.time_limit}});
@@ -64,6 +68,8 @@ json quality_json(const SpaceFrameResult& r) {
   q["close_node_pairs"] = cp;
   q["close_distance"] = r.close_distance_used;
   q["merged_nodes"] = r.merged_nodes;
+  q["merge_passes"] = r.merge_passes;
+  q["refused_merges"] = r.refused_merges;
   q["merge_distance"] = r.merge_distance_used;
   double offset_min = INFINITY, offset_max = -INFINITY, offset_mean = 0;
   for (double h : r.plane_offsets)
@@ -89,7 +95,10 @@ json report_json(const SpaceFrameResult& r, const SpaceFrameOptions& o, const Cu
   j["separation"] = {{"re_solves", r.separation_rounds},
                      {"rows", r.separation_rows},
                      {"intersecting_pairs_after_first_solve", r.separation_pairs_first},
-                     {"intersecting_pairs_after_last_solve", r.separation_pairs_last}};
+                     {"intersecting_pairs_after_last_solve", r.separation_pairs_last},
+                     {"dual_defects_after_first_solve", r.dual_defects_first},
+                     {"dual_defects_after_last_solve", r.dual_defects_last},
+                     {"star_faces", r.star_faces}};
   j["solver_accepted_without_optimality"] = r.accepted_without_optimality;
   j["polish"] = {{"max_node_move", r.polish_max_move},
                  {"max_constraint_violation_after", r.max_constraint_violation}};

@@ -1,6 +1,9 @@
 // The outer loop on the exact intersection test (Chapter 5): after a solve the layers are tested
-// with CGAL's exact predicates (check_layer_intersections) and each intersecting pair gets
-// separation rows before a re-solve from the last solution.
+// with CGAL's exact predicates (check_layer_intersections); each intersecting pair gets
+// separation rows, and each dual face that is not simple or intersects another star-shape rows,
+// before a re-solve from the last solution.
+#include <set>
+
 #include "frame_steps.h"
 
 namespace facet::spaceframe::internal {
@@ -28,6 +31,25 @@ std::size_t add_separation(const Geometry& g, const Layout& l, const std::vector
     }  // a boundary node's strut through a primal triangle: no row (the loop stops and says so)
   }
   return sep.rows() - before;
+}
+
+std::size_t add_dual_repair(const Geometry& g, const LayerIntersections& li, const SpaceFrameOptions& o,
+                            Separation& sep) {
+  std::set<int> bad(li.non_simple.begin(), li.non_simple.end());
+  for (int f : li.non_simple) {
+    const auto [it, fresh] = sep.star.emplace(f, o.star_margin);
+    if (!fresh) it->second += o.star_margin_step;
+  }
+  for (const auto& [f, h] : li.self_pairs) bad.insert(f), bad.insert(h);
+  if (o.repair_fairing > 0) {
+    std::set<int> nodes;
+    for (int f : bad) nodes.insert(g.dual_faces[f].begin(), g.dual_faces[f].end());
+    for (int j : nodes) {
+      const auto [it, fresh] = sep.fair.emplace(j, o.repair_fairing);
+      if (!fresh) it->second *= o.repair_growth;
+    }
+  }
+  return bad.size();
 }
 
 Separated solve_separated(const PolyMesh& mesh, const Geometry& g, const std::vector<int>& cls,
@@ -61,14 +83,19 @@ Separated solve_separated(const PolyMesh& mesh, const Geometry& g, const std::ve
     const LayerIntersections li =
         check_layer_intersections(mesh, dual_layer(g, cls, l, out.x, norm), g.dual_face_vertex, struts);
     const long pairs = static_cast<long>(li.pairs.size());
-    if (round == 0) out.pairs_first = pairs;
+    const long defects = static_cast<long>(li.non_simple.size() + li.self_pairs.size());
+    if (round == 0) out.pairs_first = pairs, out.dual_defects_first = defects;
     out.pairs_last = pairs;
+    out.dual_defects_last = defects;
     out.examples = li.examples;
-    if (pairs == 0 || round >= o.separation_rounds) break;
+    const bool repair = o.repair_dual_faces && defects > 0;
+    if ((pairs == 0 && !repair) || round >= o.separation_rounds) break;
     const std::size_t added = add_separation(g, l, out.x, li, struts, sep);
-    if (added == 0) break;
-    progress("separate", -1, std::to_string(pairs) + " intersecting pairs; re-solving with " +
-                                 std::to_string(added) + " separation rows");
+    const std::size_t stars = repair ? add_dual_repair(g, li, o, sep) : 0;
+    if (added + stars == 0) break;
+    progress("separate", -1, std::to_string(pairs) + " intersecting pairs, " + std::to_string(defects) +
+                                 " dual defects; re-solving with " + std::to_string(added) +
+                                 " separation rows, repairing " + std::to_string(stars) + " dual faces");
     ++out.separation_rounds;
     // The first solve after new separation rows starts from the last point but without its
     // multipliers: the new rows are violated by about the margin there, and a warm start

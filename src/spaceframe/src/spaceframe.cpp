@@ -80,7 +80,8 @@ struct Build {
 };
 
 /// Section 5.2: the close pairs of the first solution, and with merging on, the merged nodes
-/// and the re-solve from the first solution.
+/// and the re-solve from the first solution; nodes that come closer than the threshold in that
+/// re-solve are merged too and the frame re-solved again (up to `merge_passes` re-solves).
 void close_and_merge(Build& b, SpaceFrameResult& res) {
   const double s = b.norm.scale;
   const double mean_edge = input_mean_edge(b.mesh);
@@ -91,19 +92,33 @@ void close_and_merge(Build& b, SpaceFrameResult& res) {
   std::iota(res.node_class.begin(), res.node_class.end(), 0);
   res.merge_distance_used = b.o.merge_distance > 0 ? b.o.merge_distance : b.o.merge_fraction * mean_edge;
   if (!b.solved || !b.o.merge || !(res.merge_distance_used > 0)) return;
-  const NodeClasses m = merge_classes(b.g, l0, b.x, s, res.merge_distance_used);
-  if (m.rep.empty()) return;
-  res.merged_nodes = m.merged;
-  b.progress("merge", 0, std::to_string(res.merged_nodes) + " nodes merged; re-solving");
-  const std::vector<double> x_first = b.x;
-  const std::vector<int> cls_first = b.cls;
-  const Separated second = b.solve(m.cls, m.npts, &x_first, &cls_first);
-  res.solve_merged = second.solved.sr;
-  res.rounds += second.solved.rounds;
-  res.separation_rounds += second.separation_rounds;
-  res.separation_pairs_last = second.pairs_last;
-  res.accepted_without_optimality = b.solved && !res.solve_merged.success;
-  std::copy(m.rep.begin(), m.rep.end(), res.node_class.begin());
+  for (int pass = 0; pass < b.o.merge_passes && b.solved; ++pass) {
+    const NodeClasses m = merge_classes(b.g, b.a.prob.layout, b.cls, b.x, s, res.merge_distance_used);
+    // Pairs that cannot be merged (a dual face would collapse) stay apart and are named by the
+    // distinct_nodes condition. (Local E_fair on them pulls the small face together instead:
+    // on gdl_BoonieBraced its face then collapsed to a point.)
+    res.refused_merges = static_cast<int>(m.refused.size());
+    if (!m.changed) break;
+    res.merged_nodes = m.merged;
+    ++res.merge_passes;
+    b.progress("merge", 0, std::to_string(res.merged_nodes) + " nodes merged, " +
+                               std::to_string(m.refused.size()) + " close pairs kept apart; re-solving");
+    const std::vector<double> x_prev = b.x;
+    const std::vector<int> cls_prev = b.cls;
+    const Separated next = b.solve(m.cls, m.npts, &x_prev, &cls_prev);
+    const int it = res.solve_merged.iterations + next.solved.sr.iterations;
+    const double t = res.solve_merged.seconds_total + next.solved.sr.seconds_total;
+    const double tf = res.solve_merged.seconds_function + next.solved.sr.seconds_function;
+    res.solve_merged = next.solved.sr;
+    res.solve_merged.iterations = it, res.solve_merged.seconds_total = t;
+    res.solve_merged.seconds_function = tf, res.solve_merged.seconds_optimizer = t - tf;
+    res.rounds += next.solved.rounds;
+    res.separation_rounds += next.separation_rounds;
+    res.separation_pairs_last = next.pairs_last;
+    res.dual_defects_last = next.dual_defects_last;
+    res.accepted_without_optimality = b.solved && !next.solved.sr.success;
+    std::copy(m.rep.begin(), m.rep.end(), res.node_class.begin());
+  }
 }
 
 /// The frame in input units: dual layer, planes, struts, the families' minima and energies.
@@ -111,6 +126,7 @@ void fill_results(const Build& b, SpaceFrameResult& res) {
   const double s = b.norm.scale;
   const Layout& l = b.a.prob.layout;
   res.separation_rows = static_cast<long>(b.sep.rows());
+  res.star_faces = static_cast<int>(b.sep.star.size());
   res.polish_max_move = b.polish_move * s;
   res.dual = dual_layer(b.g, b.cls, l, b.x, b.norm);
   for (int i = 0; i < b.g.nv; ++i) {
@@ -159,6 +175,8 @@ SpaceFrameResult build_space_frame(const PolyMesh& mesh, const SpaceFrameOptions
   res.separation_rounds = first.separation_rounds;
   res.separation_pairs_first = first.pairs_first;
   res.separation_pairs_last = first.pairs_last;
+  res.dual_defects_first = first.dual_defects_first;
+  res.dual_defects_last = first.dual_defects_last;
   res.accepted_without_optimality = b.solved && !res.solve.success;
 
   close_and_merge(b, res);

@@ -20,6 +20,8 @@ struct LayerIntersections {
   long strut_hits = 0;     ///< (strut, face of either layer) pairs that intersect
   long dual_self_pairs = 0;  ///< pairs of dual faces intersecting other than where they meet
   long non_simple_dual_faces = 0;  ///< dual faces that are not simple polygons (fan used)
+  std::vector<int> non_simple;     ///< those faces (indices as in `dual.faces`), increasing
+  std::vector<std::array<int, 2>> self_pairs;  ///< the intersecting dual face pairs (a < b), sorted
   std::vector<std::string> examples;  ///< a few, in words, with positions
   /// Every inter-layer pair found: (dual face index, primal triangle), (strut index, primal
   /// triangle) or (strut index, dual face index), indices as in the arguments.

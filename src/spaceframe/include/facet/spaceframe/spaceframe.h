@@ -98,6 +98,9 @@ struct SpaceFrameOptions {
   bool merge = true;
   double merge_distance = 0;
   double merge_fraction = 0.01;
+  /// Re-solves after merging: nodes that a re-solve brings closer than the threshold are merged
+  /// too and the frame is re-solved again, at most this many times.
+  int merge_passes = 3;
   /// Outer loop on the exact intersection test: after a solve, the layers are tested with
   /// CGAL's exact predicates, and each intersecting pair gets separation rows (a strut's two
   /// ends on one side of the plane of the dual face it crosses; a primal triangle's corners
@@ -111,6 +114,19 @@ struct SpaceFrameOptions {
   bool warm_start = true;
   /// Margin of the separation rows, as a fraction of the offset H.
   double separation_margin = 0.05;
+  /// Repair of the dual layer's self-intersections within the same outer loop: a dual face that
+  /// is not a simple polygon or intersects another gets star-shape rows (planar/dualize_star.h:
+  /// every fan triangle from the mean of its nodes' preferred positions positively oriented
+  /// along the vertex normal, at least `star_margin` times its value at the preferred
+  /// positions), raised by `star_margin_step` each time the face offends again; then the
+  /// problem is re-solved from the last solution. false: no repair.
+  bool repair_dual_faces = true;
+  double star_margin = 0.0;
+  double star_margin_step = 0.05;
+  /// Local E_fair of the repair on the nodes of the offending faces (unit-box frame, as
+  /// weights.fair), times `repair_growth` each time a node's face offends again.
+  double repair_fairing = 1.0;
+  double repair_growth = 4.0;
   /// Largest k-gon planarity accepted for the dual faces.
   double planarity_tolerance = 1e-9;
   vtpi::SolverOptions solver;
@@ -153,16 +169,22 @@ struct SpaceFrameResult {
   std::vector<ClosePair> close_pairs;  ///< of the first solve
   double close_distance_used = 0;
   double merge_distance_used = 0;      ///< the merge threshold (input units), also with merge off
-  int merged_nodes = 0;                ///< nodes merged into another's (triangle and boundary edge nodes)
+  int merged_nodes = 0;                ///< nodes merged into another's (triangle and boundary nodes)
+  int merge_passes = 0;                ///< re-solves after merging
+  int refused_merges = 0;              ///< close pairs of the last pass left apart (a face would collapse)
   std::vector<InequalityMinimum> inequalities;  ///< from the solver's variables
   vtpi::SolveResult solve;                   ///< first solve
-  vtpi::SolveResult solve_merged;            ///< re-solve after merging (iterations 0 if none)
+  vtpi::SolveResult solve_merged;            ///< last re-solve after merging (iterations and times: all of them; 0 if none)
   int rounds = 0;                      ///< Ipopt solves in total (active-set rounds)
   long edge_rows_used = 0;             ///< edge rows in the last solve of the first frame
   int separation_rounds = 0;           ///< re-solves made to separate intersecting pairs
   long separation_rows = 0;            ///< separation rows in the last solve
   long separation_pairs_first = 0;     ///< inter-layer pairs after the first solve
   long separation_pairs_last = 0;      ///< inter-layer pairs after the last solve (0: separated)
+  /// Non-simple dual faces + intersecting dual face pairs (the separation rounds' test) after
+  /// the first and the last solve, and the dual faces given star-shape rows.
+  long dual_defects_first = 0, dual_defects_last = 0;
+  int star_faces = 0;
   std::vector<std::pair<std::string, double>> energies;
   double seconds_setup = 0;
   double normalization_scale = 1;

@@ -1,5 +1,6 @@
 #pragma once
-// Private to dualize: the repair's constraint rows that keep a dual face a simple polygon.
+// The constraint rows that keep a dual face a simple polygon: dualize's repair of non-simple
+// and intersecting dual faces, and the same repair of the dual layer of `facet spaceframe`.
 #include <array>
 #include <vector>
 
