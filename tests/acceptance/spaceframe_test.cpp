@@ -42,10 +42,9 @@ FrameRun run_frame(const std::string& name, double offset_in_edges, const test::
   if (test::data_dir().empty()) GTEST_SKIP() << "../shared/data is absent: no architectural meshes"; \
   if (!std::filesystem::exists(test::data_dir() / "arch" / (name))) GTEST_SKIP() << (name) << " is absent"
 
-/// `known_dual_self_pairs`: pairs of dual faces that intersect each other (intra-layer), which
-/// spaceframe does not repair yet; the run accepts them knowingly (--allow-self-intersections) and
-/// the test pins their number, so an improvement updates it knowingly. Every other fabrication
-/// condition must hold.
+/// `known_dual_self_pairs`: pairs of dual faces that intersect each other (intra-layer) that the
+/// repair leaves; the run accepts them knowingly (--allow-self-intersections) and the test pins
+/// their number, so a change updates it knowingly. Every other fabrication condition must hold.
 void check_frame(const std::string& name, double offset_in_edges, long known_dual_self_pairs = 0) {
   SKIP_WITHOUT(name);
   test::TempDir dir;
@@ -107,24 +106,27 @@ void check_frame_fails_cleanly(const std::string& name, double offset_in_edges, 
 
 TEST(AcceptanceSpaceFrame, DosTriDome) { check_frame("dos_tri_dome.obj", 0.5); }
 TEST(AcceptanceSpaceFrame, RgsRuled) { check_frame("rgs_Ruled.ply", 0.5); }
-TEST(AcceptanceSpaceFrame, RgsTautWithOneKnownDualSelfIntersection) { check_frame("rgs_Taut.ply", 0.4, 1); }
-// The Boonie designs need the separation loop (struts through dual faces near the border).
-// Pins a limit: on the two Boonie designs the merged dual layer keeps one pair of adjacent nodes
-// closer than the merge threshold (and 1-2 non-simple, 4-5 intersecting dual faces), so the
-// command refuses the frame and names the pair. An improvement turns these into check_frame runs.
-void check_refused_naming(const std::string& name, double offset_in_edges, const std::string& condition) {
-  SKIP_WITHOUT(name);
+// rgs_Taut's first solve has one pair of intersecting dual faces (at the border), which the
+// repair removes (local fairing, two re-solves).
+TEST(AcceptanceSpaceFrame, RgsTaut) { check_frame("rgs_Taut.ply", 0.4); }
+// The Boonie designs need the separation loop (struts through dual faces near the border) and
+// the repair of the dual layer (BoonieChaotic: one non-simple dual face after the first solve).
+TEST(AcceptanceSpaceFrame, GdlBoonieChaotic) { check_frame("gdl_BoonieChaotic.ply", 0.4); }
+// Pins a limit: on gdl_BoonieBraced the repaired layer has a small dual face of a valence-4
+// vertex whose nodes come together; merging them all would leave no panel, so some stay closer
+// than the merge threshold or the face collapses: the command refuses the frame with exit 1 and
+// names the place (a close node pair or the collapsed face). An improvement turns this into a
+// check_frame run.
+TEST(AcceptanceSpaceFrame, GdlBoonieBracedIsRefusedNamingThePlace) {
+  SKIP_WITHOUT("gdl_BoonieBraced.ply");
   test::TempDir dir;
-  const FrameRun run = run_frame(name, offset_in_edges, dir, " --allow-self-intersections");
-  EXPECT_EQ(run.res.exit_code, 1) << name << ": " << run.res.output;
-  EXPECT_NE(run.res.output.find(condition + " ("), std::string::npos) << name << ": " << run.res.output;
-  EXPECT_FALSE(std::filesystem::exists(run.out / "dual.obj")) << name;
-}
-TEST(AcceptanceSpaceFrame, GdlBoonieBracedIsRefusedNamingTwoCloseNodes) {
-  check_refused_naming("gdl_BoonieBraced.ply", 0.4, "distinct_nodes");
-}
-TEST(AcceptanceSpaceFrame, GdlBoonieChaoticIsRefusedNamingTwoCloseNodes) {
-  check_refused_naming("gdl_BoonieChaotic.ply", 0.4, "distinct_nodes");
+  const FrameRun run = run_frame("gdl_BoonieBraced.ply", 0.4, dir);
+  EXPECT_EQ(run.res.exit_code, 1) << run.res.output;
+  EXPECT_TRUE(run.res.output.find("distinct_nodes (") != std::string::npos ||
+              run.res.output.find("simple_dual_faces (") != std::string::npos ||
+              run.res.output.find("dual face of vertex ") != std::string::npos)
+      << run.res.output;
+  EXPECT_FALSE(std::filesystem::exists(run.out / "dual.obj"));
 }
 // Pins a known failure: without the separation re-solves, struts of gdl_BoonieBraced pass through
 // dual faces near the border, and the command must exit 1 naming the place and writing nothing.
