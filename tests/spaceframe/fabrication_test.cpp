@@ -3,6 +3,7 @@
 // generated shell roof, whose first solve has coincident nodes that the default merge removes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -107,4 +108,23 @@ TEST(SpaceFrameCli, CoincidentNodesMergedByDefaultElseNamed) {
   std::getline(csv, header);
   EXPECT_EQ(header, "id,primal_node,dual_node,length,cut_length,angle_primal_deg,angle_dual_deg,length_class");
   EXPECT_TRUE(std::filesystem::exists(dir / "b" / "strut_classes.csv"));
+}
+
+// Merging never leaves a dual face fewer than 3 distinct nodes (no panel), however large the
+// threshold: the pairs that would are kept apart and counted.
+TEST(SpaceFrameFabrication, MergingNeverCollapsesADualFace) {
+  const PolyMesh mesh = generate::hemisphere(3);
+  SpaceFrameOptions o;
+  o.offset = 0.1;
+  o.merge_distance = 2.0 * mean_edge_length(mesh);
+  const SpaceFrameResult r = build_space_frame(mesh, o, Progress::none());
+  EXPECT_GT(r.merged_nodes, 0);
+  EXPECT_GT(r.refused_merges, 0);
+  for (std::size_t f = 0; f < r.dual.faces.size(); ++f) {
+    std::vector<Vec3> distinct;
+    for (int k : r.dual.faces[f])
+      if (std::find(distinct.begin(), distinct.end(), r.dual.points[k]) == distinct.end())
+        distinct.push_back(r.dual.points[k]);
+    EXPECT_GE(distinct.size(), 3u) << "face " << f;
+  }
 }

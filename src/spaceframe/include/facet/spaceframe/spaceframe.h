@@ -12,7 +12,8 @@
 // with `merge_distance` > 0, endorsed: such nodes become one variable lying on all their planes
 // (a valence-4+ node) and the problem is re-solved from the first solution. After each solve
 // the layers are tested with CGAL's exact predicates and the intersecting pairs get separation
-// rows (PlaneSideConstraints, prism rows) before a re-solve (`separation_rounds`).
+// rows (PlaneSideConstraints, prism rows), the non-simple and intersecting dual faces star-shape
+// rows and local E_fair (`repair_dual_faces`), before a re-solve (`separation_rounds`).
 //
 // Boundary (default `BoundaryMode::Closed`): the dual face of every boundary vertex is closed
 // along the border as `facet dualize` does (docs/vtpi.md): one node per boundary edge on the
