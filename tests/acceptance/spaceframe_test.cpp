@@ -4,6 +4,7 @@
 // predicates). Times are printed for the record; they are measured in bench/, not asserted.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -32,6 +33,10 @@ FrameRun run_frame(const std::string& name, double offset_in_edges, const test::
   run.faces = mesh.n_faces();
   run.offset = offset_in_edges * mean_edge_length(mesh);
   run.out = dir / "frame";
+  // One BLAS / OpenMP thread, as in the measurements of docs/spaceframe.md: the iterates of the
+  // Boonie designs depend on rounding (a threaded BLAS in MUMPS changes the path of the repair).
+  setenv("OPENBLAS_NUM_THREADS", "1", 1);
+  setenv("OMP_NUM_THREADS", "1", 1);
   char args[64];
   std::snprintf(args, sizeof args, " --offset %.6g --quiet", run.offset);
   run.res = test::run_cli("spaceframe '" + in.string() + "' -o '" + run.out.string() + "'" + args + extra);
