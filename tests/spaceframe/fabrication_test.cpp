@@ -3,6 +3,7 @@
 // generated shell roof, whose first solve has coincident nodes that the default merge removes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -40,7 +41,7 @@ TEST(SpaceFrameFabrication, NamesCoincidentNodesAndZeroLengthStruts) {
   SpaceFrameResult r = hemisphere_frame(mesh);
   FabricationLimits lim;
   lim.min_node_distance = 1e-4;
-  const FabricationReport clean = verify_space_frame(mesh, r.dual, r.dual_face_vertex, r.struts, lim);
+  const FabricationReport clean = verify_space_frame(mesh, r.dual, r.struts, lim);
   EXPECT_TRUE(clean.buildable()) << clean.summary();
 
   // Two adjacent nodes of the first dual face 1e-9 apart (not one node).
@@ -51,7 +52,7 @@ TEST(SpaceFrameFabrication, NamesCoincidentNodesAndZeroLengthStruts) {
   const auto [vi, nj] = r.struts[5];
   const auto& pv = mesh.point(PolyMesh::VertexHandle(vi));
   bad.points[nj] = Vec3(pv[0], pv[1], pv[2]);
-  const FabricationReport f = verify_space_frame(mesh, bad, r.dual_face_vertex, r.struts, lim);
+  const FabricationReport f = verify_space_frame(mesh, bad, r.struts, lim);
   const int nv = static_cast<int>(mesh.n_vertices());
   const auto& nodes = condition(f, "distinct_nodes");
   ASSERT_GE(nodes.elements.size(), 2u);
@@ -107,4 +108,23 @@ TEST(SpaceFrameCli, CoincidentNodesMergedByDefaultElseNamed) {
   std::getline(csv, header);
   EXPECT_EQ(header, "id,primal_node,dual_node,length,cut_length,angle_primal_deg,angle_dual_deg,length_class");
   EXPECT_TRUE(std::filesystem::exists(dir / "b" / "strut_classes.csv"));
+}
+
+// Merging never leaves a dual face fewer than 3 distinct nodes (no panel), however large the
+// threshold: the pairs that would are kept apart and counted.
+TEST(SpaceFrameFabrication, MergingNeverCollapsesADualFace) {
+  const PolyMesh mesh = generate::hemisphere(3);
+  SpaceFrameOptions o;
+  o.offset = 0.1;
+  o.merge_distance = 2.0 * mean_edge_length(mesh);
+  const SpaceFrameResult r = build_space_frame(mesh, o, Progress::none());
+  EXPECT_GT(r.merged_nodes, 0);
+  EXPECT_GT(r.refused_merges, 0);
+  for (std::size_t f = 0; f < r.dual.faces.size(); ++f) {
+    std::vector<Vec3> distinct;
+    for (int k : r.dual.faces[f])
+      if (std::find(distinct.begin(), distinct.end(), r.dual.points[k]) == distinct.end())
+        distinct.push_back(r.dual.points[k]);
+    EXPECT_GE(distinct.size(), 3u) << "face " << f;
+  }
 }
