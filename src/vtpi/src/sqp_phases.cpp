@@ -161,7 +161,7 @@ void Sqp::sqp_phase() {
       }
     }
     if (!s.accepted) {
-      status_ = "line search failed";
+      if (!timed_out_) status_ = "line search failed";  // else: the restoration ran out of time
       break;
     }
     trace("sqp", E_, primal_inf, dual_inf, dw, s.alpha, projected);
