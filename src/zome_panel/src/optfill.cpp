@@ -98,25 +98,26 @@ bool Grower::slot_free(const State& st, int a, int b) const {
   return true;
 }
 
+std::vector<int> Grower::faces_near(const detail::PanelGeom& g, double margin) const {
+  detail::PanelGeom reach = g;  // the box grown by the margin selects the grid cells
+  for (int k = 0; k < 3; ++k) reach.lo[k] -= margin, reach.hi[k] += margin;
+  std::vector<int> out;
+  for (const auto key : grid_cells(reach)) {
+    auto it = grid_.find(key);
+    if (it == grid_.end()) continue;
+    for (int f : it->second)
+      if (faces_[f].alive && std::find(out.begin(), out.end(), f) == out.end()) out.push_back(f);
+  }
+  return out;
+}
+
 bool Grower::intersects(const State& st, const detail::PanelGeom& g) const {
   // Panel-panel intersections (Section 10.2) and the Zome balls' clearance from struts (the
   // strut-ball condition of `facet zome check`, ball radius of the default part sizes).
   static const double ball = zome::CollisionOptions{}.ball_radius_b0();
   if (detail::ball_clash(g, nullptr, ball)) return true;
-  detail::PanelGeom reach = g;  // the box grown by the ball radius selects the grid cells
-  for (int k = 0; k < 3; ++k) reach.lo[k] -= ball, reach.hi[k] += ball;
-  std::vector<int> seen;
-  for (const auto key : grid_cells(reach)) {
-    auto it = grid_.find(key);
-    if (it == grid_.end()) continue;
-    for (int f : it->second) {
-      if (std::find(seen.begin(), seen.end(), f) != seen.end()) continue;
-      seen.push_back(f);
-      if (!faces_[f].alive) continue;
-      if (detail::panels_intersect(g, faces_[f].geom) || detail::ball_clash(g, &faces_[f].geom, ball))
-        return true;
-    }
-  }
+  for (int f : faces_near(g, ball))
+    if (detail::panels_intersect(g, faces_[f].geom) || detail::ball_clash(g, &faces_[f].geom, ball)) return true;
   for (const auto& t : st.geoms)
     if (detail::panels_intersect(g, t) || detail::ball_clash(g, &t, ball)) return true;
   return symmetric_ && mirror_clash(st, g, ball);
@@ -155,18 +156,8 @@ bool Grower::mirror_clash(const State& st, const detail::PanelGeom& g, double ba
   if (nearest > ball + 1e-6) return false;
   const detail::PanelGeom m = mirrored(g);
   if (detail::ball_clash(g, &m, ball)) return true;
-  detail::PanelGeom reach = m;
-  for (int k = 0; k < 3; ++k) reach.lo[k] -= ball, reach.hi[k] += ball;
-  std::vector<int> seen;
-  for (const auto key : grid_cells(reach)) {
-    auto it = grid_.find(key);
-    if (it == grid_.end()) continue;
-    for (int f : it->second) {
-      if (std::find(seen.begin(), seen.end(), f) != seen.end()) continue;
-      seen.push_back(f);
-      if (faces_[f].alive && detail::ball_clash(m, &faces_[f].geom, ball)) return true;
-    }
-  }
+  for (int f : faces_near(m, ball))
+    if (detail::ball_clash(m, &faces_[f].geom, ball)) return true;
   for (const auto& t : st.geoms)
     if (detail::ball_clash(m, &t, ball)) return true;
   return false;

@@ -130,6 +130,8 @@ class Grower {
   /// the ball clearance across Sigma.
   detail::PanelGeom mirrored(const detail::PanelGeom& g) const;
   bool mirror_clash(const State& st, const detail::PanelGeom& g, double ball) const;
+  /// The alive faces in the grid cells of g's box grown by margin, each once.
+  std::vector<int> faces_near(const detail::PanelGeom& g, double margin) const;
   std::vector<char> mirrorable_;
   bool symmetry_ok(const PlacedPanel& p) const;
   bool covered(const State& st, std::size_t pos) const;
