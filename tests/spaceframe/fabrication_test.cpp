@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "facet/core/errors.h"
 #include "facet/core/generators.h"
@@ -106,8 +107,44 @@ TEST(SpaceFrameCli, CoincidentNodesMergedByDefaultElseNamed) {
   std::ifstream csv(dir / "b" / "struts.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header, "id,primal_node,dual_node,length,cut_length,angle_primal_deg,angle_dual_deg,length_class");
+  EXPECT_EQ(header, "id,primal_node,dual_node,length,cut_length,angle_primal_deg,angle_dual_deg,length_class,same_as");
   EXPECT_TRUE(std::filesystem::exists(dir / "b" / "strut_classes.csv"));
+}
+
+// Where merged nodes make two struts one (same primal node, equal dual node), the cutting list
+// names the first for the second and counts it once in the classes.
+TEST(SpaceFrameFabrication, CoincidentStrutsAreCutOnce) {
+  PolyMesh mesh;
+  SpaceFrameResult r = hemisphere_frame(mesh);
+  const long before = cutting_list(mesh, r.dual.points, r.dual.faces, r.struts, CuttingOptions{}).distinct;
+  // Make the dual nodes of two struts from the same primal node one point.
+  int s0 = -1, s1 = -1;
+  for (std::size_t a = 0; a < r.struts.size() && s1 < 0; ++a)
+    for (std::size_t b = a + 1; b < r.struts.size(); ++b)
+      if (r.struts[a][0] == r.struts[b][0] && r.dual.points[r.struts[a][1]] != r.dual.points[r.struts[b][1]]) {
+        s0 = static_cast<int>(a), s1 = static_cast<int>(b);
+        break;
+      }
+  ASSERT_GE(s1, 0);
+  r.dual.points[r.struts[s1][1]] = r.dual.points[r.struts[s0][1]];
+  const CuttingList cl = cutting_list(mesh, r.dual.points, r.dual.faces, r.struts, CuttingOptions{});
+  EXPECT_EQ(cl.struts[s0].same_as, -1);
+  EXPECT_EQ(cl.struts[s1].same_as, s0);
+  long counted = 0, own = 0;
+  for (const auto& [len, n] : cl.classes) counted += n;
+  for (const auto& c : cl.struts) own += c.same_as < 0 ? 1 : 0;
+  // Every primal node with struts to both dual nodes loses one strut to cut.
+  std::set<int> at0, at1;
+  for (const auto& st : r.struts) {
+    if (st[1] == r.struts[s0][1]) at0.insert(st[0]);
+    if (st[1] == r.struts[s1][1]) at1.insert(st[0]);
+  }
+  long shared = 0;
+  for (int v : at0) shared += at1.count(v);
+  EXPECT_GE(shared, 1);
+  EXPECT_EQ(counted, before - shared);
+  EXPECT_EQ(own, counted);
+  EXPECT_EQ(cl.distinct, counted);
 }
 
 // Merging never leaves a dual face fewer than 3 distinct nodes (no panel), however large the

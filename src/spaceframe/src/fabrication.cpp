@@ -63,8 +63,12 @@ CuttingList cutting_list(const PolyMesh& primal, const std::vector<Vec3>& dual_p
   }
   const int nv = static_cast<int>(p.size());
   std::map<long long, long> count;  // class key (multiple of the tolerance) -> struts
+  std::map<std::pair<int, std::array<double, 3>>, int> first;  // (primal node, dual point) -> strut
   for (const auto& [i, j] : struts) {
     CutStrut c;
+    const auto [it, fresh] = first.try_emplace({i, {dual_points[j][0], dual_points[j][1], dual_points[j][2]}},
+                                               static_cast<int>(cl.struts.size()));
+    if (!fresh) c.same_as = it->second;
     c.primal_node = i, c.dual_node = nv + j;
     const Vec3 axis = dual_points[j] - p[i];
     c.centre_distance = axis.norm();
@@ -78,8 +82,10 @@ CuttingList cutting_list(const PolyMesh& primal, const std::vector<Vec3>& dual_p
   for (const auto& c : cl.struts) longest = std::max(longest, std::abs(c.cut_length));
   const double q = o.length_tolerance > 0 ? o.length_tolerance : std::max(longest, 1e-300) * 1e-9;
   std::vector<long long> key(cl.struts.size());
-  for (std::size_t k = 0; k < cl.struts.size(); ++k)
-    ++count[key[k] = std::llround(cl.struts[k].cut_length / q)];
+  for (std::size_t k = 0; k < cl.struts.size(); ++k) {
+    key[k] = std::llround(cl.struts[k].cut_length / q);
+    if (cl.struts[k].same_as < 0) ++count[key[k]], ++cl.distinct;
+  }
   std::map<long long, int> index;
   for (const auto& [k, n] : count) {
     index[k] = static_cast<int>(cl.classes.size());

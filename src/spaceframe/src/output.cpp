@@ -58,12 +58,12 @@ void write_nodes_csv(const fs::path& path, const PolyMesh& primal, const SpaceFr
 
 void write_cutting_list(const SpaceFrameFiles& f, const CuttingList& cuts) {
   write_file_atomically(f.struts_csv, [&](std::ostream& out) {
-    out << "id,primal_node,dual_node,length,cut_length,angle_primal_deg,angle_dual_deg,length_class\n";
+    out << "id,primal_node,dual_node,length,cut_length,angle_primal_deg,angle_dual_deg,length_class,same_as\n";
     for (std::size_t k = 0; k < cuts.struts.size(); ++k) {
       const CutStrut& c = cuts.struts[k];
       out << k << ',' << c.primal_node << ',' << c.dual_node << ',' << num(c.centre_distance) << ','
           << num(c.cut_length) << ',' << num(c.angle_primal) << ',' << num(c.angle_dual) << ','
-          << c.length_class << '\n';
+          << c.length_class << ',' << (c.same_as >= 0 ? std::to_string(c.same_as) : std::string()) << '\n';
     }
   });
   write_file_atomically(f.classes_csv, [&](std::ostream& out) {

@@ -53,6 +53,7 @@ json frame_json(const SpaceFrameResult& r, const SpaceFrameOptions& o, const Cut
           {"corner_nodes", r.corner_nodes},
           {"boundary_vertices_without_dual_face", open ? r.boundary_vertices : 0},
           {"struts", r.struts.size()},
+          {"struts_to_cut", cuts.distinct},
           {"strut_length",
            {{"min", lmin}, {"mean", lsum / std::max<std::size_t>(1, r.struts.size())}, {"max", lmax}}},
           {"node_allowance", cuts.allowance},

@@ -29,13 +29,18 @@ struct CutStrut {
   /// the unit normals of the dual faces through it (the angle of the hole in the node).
   double angle_primal = 0, angle_dual = 0;
   int length_class = 0;                ///< index into CuttingList::classes
+  /// Where merged dual nodes made two struts one (same primal node, bitwise equal dual node):
+  /// the id of the first of them, which alone is cut and counted; -1 for a strut of its own.
+  int same_as = -1;
 };
 
 struct CuttingList {
   double allowance = 0;  ///< per node end
   std::vector<CutStrut> struts;
-  /// Cut lengths after rounding to length_tolerance, increasing, with their counts.
+  /// Cut lengths after rounding to length_tolerance, increasing, with their counts (struts of
+  /// their own only).
   std::vector<std::pair<double, long>> classes;
+  long distinct = 0;  ///< struts to cut: those with same_as == -1
 };
 
 /// `primal`: the primal layer; `dual_points` the dual nodes; `dual_faces` the dual faces (node
