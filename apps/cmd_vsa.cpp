@@ -81,7 +81,9 @@ int run_vsa(VsaCli& c, json& report) {
                        {"subdivision_ratio", o.subdivision_ratio}, {"seed", o.seed},
                        {"w_pos", o.weights.pos}, {"w_norm", o.weights.norm},
                        {"planarity_tolerance", o.planarity_tolerance}, {"repair_rounds", o.repair_rounds},
-                       {"convex", o.convex}, {"check_planarity", c.check_planarity},
+                       {"repair_margin", o.repair_margin}, {"repair_collapse", o.repair_collapse},
+                       {"repair_max_iterations", o.repair_max_iterations}, {"convex", o.convex},
+                       {"check_planarity", c.check_planarity},
                        {"allow_non_simple", c.allow_non_simple}, {"solver", c.solver.to_json()}};
   json t;
   t["read"] = clock.seconds();
@@ -167,7 +169,17 @@ void register_vsa(CLI::App& app) {
                   "Fabrication check: largest corner distance to its panel's plane, times the bounding box diagonal")
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--repair-rounds", c->o.repair_rounds,
-                  "Re-solves after splitting the regions of panels that are not simple (0: off)")
+                  "Re-solves after guarding or splitting the regions of panels that are not simple (0: off)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--repair-margin", c->o.repair_margin,
+                  "Repair: a guarded region's start triangles keep this fraction of their area along its normal "
+                  "(negative: no guarding, split at once)")
+      ->capture_default_str();
+  sub->add_option("--repair-max-iter", c->o.repair_max_iterations,
+                  "Repair: iteration cap of each re-solve (a guarded re-solve that reaches it turns guarding off)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--repair-collapse", c->o.repair_collapse,
+                  "Repair: a panel edge shorter than this fraction of the panel's median edge has its corners merged (0: never)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_flag("--convex", c->o.convex, "Split non-convex panels into convex ones (along their own diagonals)");
   sub->add_flag("--allow-non-simple", c->allow_non_simple,

@@ -45,6 +45,8 @@ TEST(AcceptanceVsa, GdlCreaseShell) { check_vsa("arch", "gdl_CreaseShell.ply", 3
 TEST(AcceptanceVsa, GdlStation) { check_vsa("arch", "gdl_Station.ply", 60); }
 TEST(AcceptanceVsa, GdlStationConvex) { check_vsa("arch", "gdl_Station.ply", 60, "--convex"); }
 TEST(AcceptanceVsa, SpotClosed20) { check_vsa("closed", "spot.obj", 20, "", 0.25); }
+TEST(AcceptanceVsa, BunnyClosed20) { check_vsa("closed", "bunny.obj", 20, "", 0.3); }
+TEST(AcceptanceVsa, BunnyClosed60) { check_vsa("closed", "bunny.obj", 60, "", 0.1); }
 
 // Pins a limitation (issue 18): on the closed 10k-triangle elk with 60 proxies the solve
 // succeeds, but some panels stay non-simple after the repair rounds; `facet vsa` exits 1 naming

@@ -297,3 +297,27 @@ TEST(DualizeStarRows, DerivativesAndValue) {
     EXPECT_NEAR(g[1], Eigen::Vector3d(w.direction[0], w.direction[1], w.direction[2]).dot(a.cross(b)), 1e-14);
   }
 }
+
+// The oriented-triangle rows of the VSA panel repair: exact Jacobian and Hessian against finite
+// differences, and the value d . ((x_b - x_a) x (x_c - x_a)).
+TEST(OrientedTriangleRows, DerivativesAndValue) {
+  const vtpi::Layout l{6, 2, 0};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<> u(-1, 1);
+  std::vector<planar::detail::OrientedTriangleRow> rows;
+  for (int k = 0; k < 8; ++k) rows.push_back({k % 6, (k + 1) % 6, (k + 3) % 6, {u(rng), u(rng), u(rng)}, 0.0});
+  planar::detail::OrientedTriangleConstraints c(l, rows);
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<double> x(l.size());
+    for (auto& v : x) v = u(rng);
+    const auto e = vtpi::check_block(c, x);
+    EXPECT_LT(e.gradient, 1e-6);
+    EXPECT_LT(e.hessian, 1e-6);
+    std::vector<double> g(c.rows());
+    c.eval(x.data(), g.data());
+    const auto& w = rows[2];
+    auto p = [&](int i) { return Eigen::Vector3d(x[l.point(i)], x[l.point(i) + 1], x[l.point(i) + 2]); };
+    const Eigen::Vector3d d(w.direction[0], w.direction[1], w.direction[2]);
+    EXPECT_NEAR(g[2], d.dot((p(w.b) - p(w.a)).cross(p(w.c) - p(w.a))), 1e-14);
+  }
+}

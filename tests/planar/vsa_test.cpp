@@ -113,6 +113,24 @@ TEST(Vsa, CoarseDoubleTorusLeavesNonSimplePanels) {
   EXPECT_EQ(condition(fab, "planar_panels")->count, 0);
 }
 
+// The repair of non-simple panels (ours, after Section 3.4's solve): on a torus with 50 proxies
+// panels' corners come together (a collapsed edge is merged into one corner) and guarded
+// re-solves and splits do the rest; every panel ends simple and planar.
+TEST(Vsa, RepairMergesCollapsedCornersAndGuardsRegions) {
+  VsaOptions o;
+  o.proxies = 50;
+  const VsaResult r = vsa_planar(generate::torus(), o, Progress::none());
+  ASSERT_TRUE(r.success) << r.status;
+  EXPECT_GT(r.repair_merges, 0);
+  EXPECT_GT(r.repair_guards, 0);
+  EXPECT_GT(r.solves, 1);
+  const FabricationReport fab = check_panels(r.mesh, {1e-8, false, false});
+  EXPECT_TRUE(fab.buildable()) << fab.summary();
+  o.repair_rounds = 0;  // without the repair, the same partition leaves non-simple panels
+  const VsaResult plain = vsa_planar(generate::torus(), o, Progress::none());
+  EXPECT_GT(condition(check_panels(plain.mesh, {1e-8, false, false}), "simple_panels")->count, 0);
+}
+
 // The independent panel check on panels built to violate each condition.
 TEST(PanelCheck, NamesTheFailingPanels) {
   // Face 0: a unit square (fine). Face 1: an L-shaped hexagon (simple, not convex). Face 2: a

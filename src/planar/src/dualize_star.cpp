@@ -66,4 +66,59 @@ void StarFaceConstraints::hessian_values(const double*, const double* lambda, do
   }
 }
 
+// g = d . (a x b + b x c + c x a): three pairs, each bilinear like a star row with centre 0.
+void OrientedTriangleConstraints::bounds(double* lower, double* upper) const {
+  for (std::size_t r = 0; r < rows_.size(); ++r) lower[r] = rows_[r].lower, upper[r] = vtpi::Problem::inf;
+}
+
+void OrientedTriangleConstraints::eval(const double* x, double* g) const {
+  const V3 o{0, 0, 0};
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    const Row& w = rows_[r];
+    const V3 a = minus(x + l_.point(w.a), o);
+    g[r] = dot(w.direction, cross(minus(x + l_.point(w.b), a), minus(x + l_.point(w.c), a)));
+  }
+}
+
+void OrientedTriangleConstraints::jacobian_pattern(std::vector<Entry>& out) const {
+  for (std::size_t r = 0; r < rows_.size(); ++r)
+    for (int p : {rows_[r].a, rows_[r].b, rows_[r].c})
+      for (int k = 0; k < 3; ++k) out.push_back({static_cast<int>(r), l_.point(p) + k});
+}
+
+void OrientedTriangleConstraints::jacobian_values(const double* x, double* v) const {
+  // dg/da = (b - c) x d, dg/db = (c - a) x d, dg/dc = (a - b) x d.
+  const V3 o{0, 0, 0};
+  for (const Row& w : rows_) {
+    const V3 a = minus(x + l_.point(w.a), o), b = minus(x + l_.point(w.b), o), c = minus(x + l_.point(w.c), o);
+    for (const V3& g : {cross(minus(b.data(), c), w.direction), cross(minus(c.data(), a), w.direction),
+                        cross(minus(a.data(), b), w.direction)})
+      for (int k = 0; k < 3; ++k) *v++ = g[k];
+  }
+}
+
+void OrientedTriangleConstraints::hessian_pattern(std::vector<Entry>& out) const {
+  // Per pair (p, q) in (a, b), (b, c), (c, a): d^2 g / dp_k dq_m = d . (e_k x e_m), k != m.
+  for (const Row& w : rows_)
+    for (const auto& [p, q] : {std::pair{w.a, w.b}, std::pair{w.b, w.c}, std::pair{w.c, w.a}})
+      for (int k = 0; k < 3; ++k)
+        for (int m = 0; m < 3; ++m) {
+          if (k == m) continue;
+          const int i = l_.point(p) + k, j = l_.point(q) + m;
+          out.push_back({std::max(i, j), std::min(i, j)});
+        }
+}
+
+void OrientedTriangleConstraints::hessian_values(const double*, const double* lambda, double* v) const {
+  for (std::size_t r = 0; r < rows_.size(); ++r)
+    for (int pair = 0; pair < 3; ++pair)
+      for (int k = 0; k < 3; ++k)
+        for (int m = 0; m < 3; ++m) {
+          if (k == m) continue;
+          V3 ek{0, 0, 0}, em{0, 0, 0};
+          ek[k] = 1, em[m] = 1;
+          *v++ = lambda[r] * dot(rows_[r].direction, cross(ek, em));
+        }
+}
+
 }  // namespace facet::planar::detail

@@ -69,6 +69,7 @@ json partition_json(const planar::VsaResult& r) {
           {"anchors", r.anchors}, {"non_disk_clusters", r.non_disk_clusters},
           {"clusters_of_several_components", r.components_split},
           {"disk_splits", r.disk_splits}, {"corner_splits", r.corner_splits}, {"repair_splits", r.repair_splits},
+          {"repair_merges", r.repair_merges}, {"repair_guards", r.repair_guards}, {"guarded_regions", r.guarded_regions},
           {"convex_splits", r.convex_splits}, {"solves", r.solves},
           {"clusters_with_handles", r.clusters_with_handles},
           {"cluster_genus", r.cluster_genus}, {"cluster_boundary_cycles", r.cluster_boundaries},

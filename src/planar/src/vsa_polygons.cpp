@@ -2,6 +2,7 @@
 // anchors on its boundary, in the order of the boundary; neighbouring regions share the anchors
 // of their common boundary, which become the shared corners (VTPI points) of their panels.
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "facet/core/errors.h"
@@ -97,6 +98,17 @@ RegionPolygons region_polygons(const PolyMesh& m, const std::vector<Vec3>& point
                               std::max(poly[i], poly[(i + 1) % poly.size()])}).second;
     if (poly.size() < 3 || twice) degenerate.push_back(r);
     else out.polygons[r] = std::move(poly);
+  }
+  // Two corners joined by two different runs (between different pairs of regions, on coarse
+  // partitions of surfaces of high genus) make one panel edge of four panels: the regions past
+  // the first two along it are degenerate too, so that a split gives the runs distinct corners.
+  std::map<std::pair<int, int>, int> uses;
+  for (int r = 0; r < regions; ++r) {
+    const std::vector<int>& poly = out.polygons[r];
+    bool extra = false;
+    for (std::size_t i = 0; i < poly.size(); ++i)
+      extra |= ++uses[std::minmax(poly[i], poly[(i + 1) % poly.size()])] > 2;
+    if (extra) degenerate.push_back(r);
   }
   return out;
 }

@@ -46,8 +46,9 @@ struct RegionPolygons {
   std::vector<int> anchor_vertex;          ///< mesh vertex of each anchor
 };
 /// Regions that cannot give a proper panel (fewer than 3 corners, or two edges joining the same
-/// two corners) are listed in `degenerate` (the caller splits them and calls again); their
-/// polygons are left empty. `forced`: mesh vertices made corners too (the vertices of a
+/// two corners, or an edge that more than two panels would share) are listed in `degenerate`
+/// (the caller splits them and calls again); the polygons of the first two kinds are left
+/// empty. `forced`: mesh vertices made corners too (the vertices of a
 /// one-triangle region that cannot be split). Throws SolverError naming the region if a region
 /// has no boundary.
 RegionPolygons region_polygons(const PolyMesh& mesh, const std::vector<Vec3>& points,

@@ -1,6 +1,7 @@
 #pragma once
-// The constraint rows that keep a dual face a simple polygon: dualize's repair of non-simple
-// and intersecting dual faces, and the same repair of the dual layer of `facet spaceframe`.
+// The constraint rows that keep a face a simple polygon: dualize's repair of non-simple and
+// intersecting dual faces, the same repair of the dual layer of `facet spaceframe`, and the
+// repair of non-simple VSA panels.
 #include <array>
 #include <vector>
 
@@ -26,6 +27,31 @@ class StarFaceConstraints : public vtpi::RowConstraints<StarFaceRow> {
   StarFaceConstraints(vtpi::Layout layout, std::vector<Row> rows)
       : RowConstraints(layout, std::move(rows), 0.0, vtpi::Problem::inf) {}
   std::string name() const override { return "star_faces"; }
+  void bounds(double* lower, double* upper) const override;  ///< [Row::lower, inf)
+  void eval(const double* x, double* g) const override;
+  void jacobian_pattern(std::vector<vtpi::Entry>& out) const override;
+  void jacobian_values(const double* x, double* values) const override;
+  void hessian_pattern(std::vector<vtpi::Entry>& out) const override;
+  void hessian_values(const double* x, const double* lambda, double* values) const override;
+};
+
+/// Oriented panel triangles: for a triangle (x_a, x_b, x_c) of a triangulation of a panel made
+/// at the start, and a fixed direction d (the panel's start normal), the row
+///   g = d . ((x_b - x_a) x (x_c - x_a)) >= lower,
+/// i.e. the triangle projected along d keeps its orientation. A planar polygon whose normal
+/// agrees with d, triangulated into triangles that all keep a positive orientation, is folded
+/// nowhere: its edges can only cross where the corners wind around more than once.
+struct OrientedTriangleRow {
+  int a = 0, b = 0, c = 0;            ///< point ids
+  std::array<double, 3> direction{};
+  double lower = 0;
+};
+class OrientedTriangleConstraints : public vtpi::RowConstraints<OrientedTriangleRow> {
+ public:
+  using Row = OrientedTriangleRow;
+  OrientedTriangleConstraints(vtpi::Layout layout, std::vector<Row> rows)
+      : RowConstraints(layout, std::move(rows), 0.0, vtpi::Problem::inf) {}
+  std::string name() const override { return "oriented_triangles"; }
   void bounds(double* lower, double* upper) const override;  ///< [Row::lower, inf)
   void eval(const double* x, double* g) const override;
   void jacobian_pattern(std::vector<vtpi::Entry>& out) const override;

@@ -42,6 +42,18 @@ struct VsaOptions {
   /// Panels not simple in their plane after a solve: their regions are split in two and the
   /// problem solved again, at most this many times (0: off).
   int repair_rounds = 6;
+  /// The repair's first remedy (ours): the triangles of a non-simple panel's region and its
+  /// neighbours' (triangulated at the start) keep their orientation along the start normal, with
+  /// at least this fraction of their start area; a region still not simple is then split.
+  /// Negative: no guarding, every non-simple panel's region is split at once.
+  double repair_margin = 0.1;
+  /// The repair's remedy before guarding (ours): a non-simple panel whose shortest edge is below
+  /// this fraction of its median edge has that edge's two corners merged into one (four regions
+  /// meet there). 0: never.
+  double repair_collapse = 0.02;
+  /// Iteration cap of each repair re-solve (the first solve has the solver's own). A guarded
+  /// re-solve that fails is given up: guarding stops and the regions it was for are split.
+  int repair_max_iterations = 100;
   /// Split non-convex panels into convex ones (CGAL's optimal convex partition).
   bool convex = false;
   vtpi::SolverOptions solver;
@@ -65,6 +77,9 @@ struct VsaResult {
   int disk_splits = 0;                 ///< splits of non-disk regions (before the solve)
   int corner_splits = 0;               ///< rounds of splits of regions with < 3 corners
   int repair_splits = 0;               ///< splits of regions whose panel was not simple
+  int repair_merges = 0;               ///< collapsed panel edges whose corners are merged (final panels)
+  int repair_guards = 0;               ///< non-simple panels whose regions were guarded
+  int guarded_regions = 0;             ///< regions with oriented-triangle rows in the last solve
   int solves = 0;
   int convex_splits = 0;               ///< extra panels made by `convex`
   /// Per cluster: genus and number of boundary cycles of its faces as a surface (a disk: 0, 1;
