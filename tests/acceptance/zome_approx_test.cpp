@@ -3,6 +3,7 @@
 // kept, zome check passes, no faces intersect, and the model ends closer to the input.
 #include <gtest/gtest.h>
 
+#include "facet/core/errors.h"
 #include "facet/core/io.h"
 #include "facet/core/stats.h"
 #include "facet/zome/io.h"
@@ -56,7 +57,10 @@ INSTANTIATE_TEST_SUITE_P(Closed, ZomeApproxClosed,
                                            Case{"torus.obj", 0, 300}, Case{"eight.off", 0, 300},
                                            Case{"elk.off", 0, 300}, Case{"bunny.obj", 0, 400},
                                            Case{"anchor.off", 0, 1000},
-                                           Case{"fertility_10k.off", 11.78, 0}),
+                                           Case{"fertility_10k.off", 11.78, 0},
+                                           // helmet (genus 3): its two narrowest handles close
+                                           // above b1 ~ 0.008 (docs/zome_approx.md)
+                                           Case{"helmet.off", 0.0072, 0}),
                          [](const auto& test_info) {
                            std::string n = test_info.param.file;
                            return n.substr(0, n.find('.'));
@@ -81,4 +85,35 @@ TEST(ZomeApproxCli, WritesAModelThatZomeCheckAccepts) {
   EXPECT_EQ(open.exit_code, 2) << open.output;
   EXPECT_NE(open.output.find("zome panel"), std::string::npos) << open.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.zome.json"));
+}
+
+// Where the voxelization cannot keep the genus at the asked scale: exit 1 (SolverError) naming
+// the genus found and the largest finer b1 that keeps it. helmet.off's narrow slits close at
+// 2500 nodes; b1 <= 0.008 keeps genus 3.
+TEST(ZomeApproxScale, NamesAFinerScaleWhenTheGenusIsLost) {
+  const auto path = closed_mesh("helmet.off");
+  if (path.empty()) GTEST_SKIP() << "../shared/data/closed/helmet.off not available";
+  const PolyMesh mesh = read_mesh(path);
+  ApproxOptions o;
+  o.nodes = 2500;
+  o.anneal.threads = 1;
+  o.anneal.max_proposals = 1;
+  std::string message;
+  try {
+    approximate(mesh, o, Progress::none());
+  } catch (const SolverError& e) {
+    message = e.what();
+  }
+  ASSERT_FALSE(message.empty()) << "expected a SolverError";
+  EXPECT_NE(message.find("the input has genus 3"), std::string::npos) << message;
+  const auto at = message.find("keeps genus 3 is ");
+  ASSERT_NE(at, std::string::npos) << message;
+  // The named scale works: its voxelization is manifold of genus 3.
+  VoxelOptions vo;
+  vo.b1 = std::stod(message.substr(at + 17));
+  EXPECT_GT(vo.b1, 0.005);
+  EXPECT_LT(vo.b1, 0.0363 * 0.7);
+  const Voxelization v = voxelize(mesh, vo);
+  EXPECT_TRUE(v.manifold);
+  EXPECT_EQ(v.genus, 3);
 }

@@ -2,6 +2,8 @@
 #include "facet/zome_approx/approx.h"
 
 #include <cmath>
+#include <optional>
+#include <utility>
 #include <sstream>
 
 #include "facet/core/errors.h"
@@ -41,6 +43,26 @@ void require_closed_manifold(const PolyMesh& input) {
   if (st.genus < 0) throw TopologyError("the mesh's genus is undefined");
 }
 
+/// Node count beyond which the search for a finer working scale stops.
+constexpr int kFinestNodes = 300000;
+
+/// The largest b1 below `from` (steps of x0.9) whose voxelization is manifold with `genus`, and
+/// its node count; none once the estimated node count (1.5 area / b1^2) passes kFinestNodes.
+std::optional<std::pair<double, int>> largest_finer_b1(const PolyMesh& input, double from, int genus) {
+  const double area = compute_mesh_stats(input).area;
+  for (double b1 = from * 0.9; 1.5 * area / (b1 * b1) <= kFinestNodes; b1 *= 0.9) {
+    VoxelOptions vo;
+    vo.b1 = b1;
+    try {
+      const Voxelization w = voxelize(input, vo);
+      if (w.manifold && w.genus == genus) return std::make_pair(b1, int(w.model.nodes.size()));
+    } catch (const InputError&) {  // grid too large
+      break;
+    }
+  }
+  return std::nullopt;
+}
+
 Voxelization voxel_start(const PolyMesh& input, double b1, int genus, Progress& progress) {
   VoxelOptions vo;
   vo.b1 = b1;
@@ -58,8 +80,16 @@ Voxelization voxel_start(const PolyMesh& input, double b1, int genus, Progress& 
     const Voxelization w = voxelize(input, vo);
     if (w.manifold && w.genus == genus) good.push_back(vo.b1);
   }
-  if (good.empty()) s << "; none of b1 x 0.7 .. 1.4 works either (try a smaller b1)";
-  else {
+  if (good.empty()) {
+    s << "; none of b1 x 0.7 .. 1.4 works either";
+    const auto finer = largest_finer_b1(input, b1 * 0.7, genus);
+    if (finer) {
+      s << "; the largest smaller b1 that keeps genus " << genus << " is " << finer->first << " ("
+        << finer->second << " initial nodes): a hole or handle of S is narrower than about two cells";
+    } else {
+      s << " (nor any b1 down to " << kFinestNodes << " initial nodes)";
+    }
+  } else {
     s << "; b1 values that work:";
     for (double g : good) s << " " << g;
   }
