@@ -5,6 +5,8 @@
 //        facet_bench_zome_approx measure MESH MODEL...  (strut distances of given models, as stored
 //        and after the best similarity fit)
 #include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <cstdlib>
@@ -162,15 +164,23 @@ int main(int argc, char** argv) {
         o.weights.n_target = 384;
       }
       const std::clock_t cpu0 = std::clock();
+      const auto wall0 = std::chrono::steady_clock::now();
       const ApproxResult r = approximate(mesh, o, Progress::none());
       const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      // Annealing rates: proposals per second of the annealing's wall clock and per CPU second
+      // of the whole run (process CPU of all threads; initialization and verification included).
       const DistanceReport struts = model_distance(r.model, mesh, 5, false);
       std::printf("%s {\"mesh\": \"%s\", \"settings\": \"%s\", \"threads\": %d, \"cpu_seconds\": %.1f,"
+                  " \"wall_seconds\": %.1f, \"anneal_wall_seconds\": %.1f, \"proposals_per_cpu_second\": %.0f,"
+                  " \"proposals_per_anneal_second\": %.0f,"
                   " \"b1\": %.6g, \"nodes0\": %zu, \"nodes\": %zu,"
                   " \"struts\": %zu, \"status\": \"%s\", \"proposals\": %llu, \"accepted\": %llu,"
                   " \"E0\": %.6g, \"E\": %.6g, \"rms\": %.5f, \"max\": %.5f, \"strut_rms\": %.5f,"
                   " \"strut_max\": %.5f, \"intersections\": %d, \"genus\": %d,\n   \"series\": [",
-                  first ? "" : ",", sc.name, close ? "close" : "defaults", threads, cpu, r.b1, r.initial.nodes.size(), r.model.nodes.size(),
+                  first ? "" : ",", sc.name, close ? "close" : "defaults", threads, cpu, wall, r.seconds_anneal,
+                  double(r.anneal.proposals) / std::max(cpu, 1e-9),
+                  double(r.anneal.proposals) / std::max(r.seconds_anneal, 1e-9), r.b1, r.initial.nodes.size(), r.model.nodes.size(),
                   r.model.struts.size(), r.anneal.status.c_str(), (unsigned long long)r.anneal.proposals,
                   (unsigned long long)r.anneal.accepted, r.anneal.start.total, r.anneal.end.total,
                   r.distance_final.rms, r.distance_final.max, struts.rms, struts.max,
