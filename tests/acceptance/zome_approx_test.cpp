@@ -3,6 +3,9 @@
 // kept, zome check passes, no faces intersect, and the model ends closer to the input.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "facet/core/errors.h"
 #include "facet/core/io.h"
 #include "facet/core/stats.h"
@@ -85,6 +88,31 @@ TEST(ZomeApproxCli, WritesAModelThatZomeCheckAccepts) {
   EXPECT_EQ(open.exit_code, 2) << open.output;
   EXPECT_NE(open.output.find("zome panel"), std::string::npos) << open.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.zome.json"));
+}
+
+// `--preset close` sets w_d 30 and T_min 1e-3; an explicit --w-distance wins over the preset.
+TEST(ZomeApproxCli, ClosePresetSetsItsWeightsUnlessGiven) {
+  const auto path = closed_mesh("sphere.obj");
+  if (path.empty()) GTEST_SKIP() << "../shared/data/closed/sphere.obj not available";
+  facet::test::TempDir dir;
+  auto options = [&](const std::string& extra) {
+    const auto report = dir / "r.json";
+    const auto run = facet::test::run_cli("zome approx '" + path.string() + "' -o '" + (dir / "s.zome.json").string() +
+                                          "' --nodes 100 --threads 1 --time-limit 0 --max-proposals 2000 --report '" +
+                                          report.string() + "' --quiet " + extra);
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    std::ifstream in(report);
+    return nlohmann::json::parse(in)["options"];
+  };
+  const auto plain = options("");
+  EXPECT_DOUBLE_EQ(plain["w_d"].get<double>(), 10);
+  EXPECT_DOUBLE_EQ(plain["t_min"].get<double>(), 1e-5);
+  const auto close = options("--preset close");
+  EXPECT_DOUBLE_EQ(close["w_d"].get<double>(), 30);
+  EXPECT_DOUBLE_EQ(close["t_min"].get<double>(), 1e-3);
+  const auto mixed = options("--preset close --w-distance 12");
+  EXPECT_DOUBLE_EQ(mixed["w_d"].get<double>(), 12);
+  EXPECT_DOUBLE_EQ(mixed["t_min"].get<double>(), 1e-3);
 }
 
 // Where the voxelization cannot keep the genus at the asked scale: exit 1 (SolverError) naming

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "facet/core/errors.h"
 #include "facet/core/generators.h"
 #include "facet/zome/io.h"
 #include "facet/zome_approx/approx.h"
@@ -130,4 +131,29 @@ TEST(ZomeApproxAnneal, ThreeStepStrategy) {
   EXPECT_EQ(r.anneal.proposals, proposals);
   EXPECT_EQ(int(r.model.nodes.size()), r.steps[2].nodes);
   EXPECT_LT(r.distance_final.rms, r.distance_initial.rms);
+}
+
+// A hole narrower than the cells closes in the voxelization: exit 1 (SolverError) naming the
+// genus found and the largest finer b1 that keeps the input's genus (Section 9.2 gives no
+// guarantee at a given scale).
+TEST(ZomeApproxScale, ANarrowHoleNamesAFinerScale) {
+  const PolyMesh torus = generate::torus(48, 24, 1.0, 0.88);  // hole 0.24 across
+  ApproxOptions o = coarse(1);
+  o.b1 = 0.6;
+  std::string message;
+  try {
+    approximate(torus, o, Progress::none());
+  } catch (const SolverError& e) {
+    message = e.what();
+  }
+  ASSERT_FALSE(message.empty()) << "the hole did not close at b1 = 0.6";
+  EXPECT_NE(message.find("genus 0"), std::string::npos) << message;
+  const auto at = message.find("keeps genus 1 is ");
+  ASSERT_NE(at, std::string::npos) << message;
+  VoxelOptions vo;
+  vo.b1 = std::stod(message.substr(at + 17));
+  EXPECT_LT(vo.b1, 0.6 * 0.7);
+  const Voxelization v = voxelize(torus, vo);
+  EXPECT_TRUE(v.manifold);
+  EXPECT_EQ(v.genus, 1);
 }

@@ -36,6 +36,15 @@ struct ApproxOptions {
   int strut_samples = 5;  ///< distance samples per strut for the report
 };
 
+/// The "close" preset (`--preset close`): a distance weight three times Section 9.6's and a
+/// T_min where the energy still falls, measured closer to S on the meshes of
+/// docs/zome_approx.md at the same proposal budget.
+struct ClosePreset {
+  double w_distance = 30;
+  double t_min = 1e-3;
+};
+inline constexpr ClosePreset kClosePreset{};
+
 /// One run of the 3-step strategy (ApproxOptions::three_step).
 struct StepReport {
   EnergyWeights weights;  ///< as used (n_target set)
