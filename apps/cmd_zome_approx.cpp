@@ -23,7 +23,7 @@ using namespace facet::zome_approx;
 struct ApproxCmdOptions {
   std::string input, output, init, vef, obj, bom;
   std::string schedule = "budget";
-  std::string preset = "dissertation";
+  std::string preset = "close";  // the library's defaults (kClosePreset)
   ApproxOptions o;
   CommonOptions common;
 };
@@ -117,13 +117,13 @@ void register_zome_approx(CLI::App& app) {
   s->add_option("--obj", c->obj, "Also write an .obj (faces and struts)");
   s->add_option("--bom", c->bom, "Also write the bill of materials .csv");
   auto& w = c->o.weights;
-  auto* preset = s->add_option("--preset", c->preset,
-                               "dissertation: Section 9.6's weights and T_min; close: w_d 30 and "
-                               "T_min 1e-3 (closer to S, see docs/zome_approx.md); explicit "
-                               "--w-distance / --t-min win")
-                     ->check(CLI::IsMember({"dissertation", "close"}))
-                     ->capture_default_str();
-  auto* w_distance = s->add_option("--w-distance", w.w_distance, "w_d (9.4, 9.6)")->capture_default_str();
+  s->add_option("--preset", c->preset,
+                "close: w_d 30 and T_min 1e-3 (closer to S at the same budget, see "
+                "docs/zome_approx.md); dissertation: Section 9.6's w_d 10 and T_min 1e-5; "
+                "explicit --w-distance / --t-min win")
+      ->check(CLI::IsMember({"dissertation", "close"}))
+      ->capture_default_str();
+  auto* w_distance = s->add_option("--w-distance", w.w_distance, "w_d (9.4; default: the preset's, 30 or 10)");
   s->add_option("--w-orientation", w.w_orientation, "w_o")->capture_default_str();
   s->add_option("--w-fairing", w.w_fairing, "w_f")->capture_default_str();
   s->add_option("--w-complexity", w.w_complexity, "w_c")->capture_default_str();
@@ -135,7 +135,7 @@ void register_zome_approx(CLI::App& app) {
   s->add_option("--outer-dmax", c->o.weights.outer.d_max, "Outer forbidden zone d_max (b0)")->capture_default_str();
   s->add_option("--outer-fmax", c->o.weights.outer.f_max, "Outer forbidden zone F_max")->capture_default_str();
   s->add_option("--t0", c->o.anneal.t0, "Initial temperature (0: 0.1 Stdev(dE), 9.6)")->capture_default_str();
-  auto* t_min = s->add_option("--t-min", c->o.anneal.t_min, "T_min")->capture_default_str();
+  auto* t_min = s->add_option("--t-min", c->o.anneal.t_min, "T_min (default: the preset's, 1e-3 or 1e-5)");
   auto* alpha = s->add_option("--alpha", c->o.anneal.alpha, "Cooling factor per accepted move (--schedule accepted)")
                     ->capture_default_str();
   auto* schedule =
@@ -151,13 +151,12 @@ void register_zome_approx(CLI::App& app) {
               "Do not reject moves whose faces intersect others (Section 9.6 as printed)");
   s->add_option("--max-proposals", c->o.anneal.max_proposals, "Stop after this many proposals (0: none)");
   add_common_options(*s, c->common);
-  s->callback([c, alpha, schedule, preset, w_distance, t_min] {
+  s->callback([c, alpha, schedule, w_distance, t_min] {
     const bool accepted = schedule->count() ? c->schedule == "accepted" : alpha->count() > 0;
     c->o.anneal.schedule = accepted ? Schedule::Accepted : Schedule::Budget;
-    if (preset->count() && c->preset == "close") {
-      if (!w_distance->count()) c->o.weights.w_distance = kClosePreset.w_distance;
-      if (!t_min->count()) c->o.anneal.t_min = kClosePreset.t_min;
-    }
+    const Preset& preset = c->preset == "dissertation" ? kDissertationPreset : kClosePreset;
+    if (!w_distance->count()) c->o.weights.w_distance = preset.w_distance;
+    if (!t_min->count()) c->o.anneal.t_min = preset.t_min;
     run("zome approx", c->common, [&](json& report) { return run_approx(*c, report); });
   });
 }

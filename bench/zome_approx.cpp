@@ -146,8 +146,8 @@ int main(int argc, char** argv) {
     const auto path = data(sc.file);
     if (!std::filesystem::exists(path)) continue;
     const PolyMesh mesh = read_mesh(path);
-    // "defaults": Section 9.6's weights; "close" (bunny): the closeness settings of
-    // docs/zome_approx.md (w_d 30, T_min 1e-3, N_target 384).
+    // "dissertation": Section 9.6's w_d and T_min (kDissertationPreset); "close" (bunny): the
+    // defaults (kClosePreset) with N_target 384 (docs/zome_approx.md).
     for (int run = 0; run < 4; ++run) {
       const bool close = run >= 2;
       const int threads = 1 + run % 2;
@@ -158,11 +158,10 @@ int main(int argc, char** argv) {
       o.anneal.threads = threads;
       o.anneal.seed = 1;
       o.anneal.time_limit = seconds;
-      if (close) {
-        o.weights.w_distance = 30;
-        o.anneal.t_min = 1e-3;
-        o.weights.n_target = 384;
-      }
+      const Preset& preset = close ? kClosePreset : kDissertationPreset;
+      o.weights.w_distance = preset.w_distance;
+      o.anneal.t_min = preset.t_min;
+      if (close) o.weights.n_target = 384;
       const std::clock_t cpu0 = std::clock();
       const auto wall0 = std::chrono::steady_clock::now();
       const ApproxResult r = approximate(mesh, o, Progress::none());
@@ -178,7 +177,7 @@ int main(int argc, char** argv) {
                   " \"struts\": %zu, \"status\": \"%s\", \"proposals\": %llu, \"accepted\": %llu,"
                   " \"E0\": %.6g, \"E\": %.6g, \"rms\": %.5f, \"max\": %.5f, \"strut_rms\": %.5f,"
                   " \"strut_max\": %.5f, \"intersections\": %d, \"genus\": %d,\n   \"series\": [",
-                  first ? "" : ",", sc.name, close ? "close" : "defaults", threads, cpu, wall, r.seconds_anneal,
+                  first ? "" : ",", sc.name, close ? "close" : "dissertation", threads, cpu, wall, r.seconds_anneal,
                   double(r.anneal.proposals) / std::max(cpu, 1e-9),
                   double(r.anneal.proposals) / std::max(r.seconds_anneal, 1e-9), r.b1, r.initial.nodes.size(), r.model.nodes.size(),
                   r.model.struts.size(), r.anneal.status.c_str(), (unsigned long long)r.anneal.proposals,

@@ -182,12 +182,14 @@ Algorithm 9.1 with the Section 9.4 energy and the seven operators of Section 9.5
       quench at t_min). max_proposals: stop after this many proposals (0: no limit).
   seed (default 1) and threads (0: all cores): with threads=1 and the same seed (and a
       proposal limit rather than the clock ending it) a run is reproducible.
-  w_distance (10), w_orientation (100), w_fairing (5), w_complexity (1): the Section 9.6
-      weights w_d, w_o, w_f, w_c; n_target: N_target (0: the initial node count).
+  w_distance (30), w_orientation (100), w_fairing (5), w_complexity (1): the weights w_d, w_o,
+      w_f, w_c (Section 9.6's but w_d, which is 10 there); n_target: N_target (0: the initial
+      node count).
   inner_dmin, inner_dmax (b0), inner_fmax and outer_*: the forbidden zones inside and outside
       the surface (Section 9.4; defaults 1/3, 1.5, 35 and 1/3, 2.5, 15).
-  t0: initial temperature (0: 0.1 Stdev(dE), Section 9.6); t_min (1e-5); alpha (0.999995):
-      cooling factor per accepted move. allow_intersections: do not reject moves whose faces
+  t0: initial temperature (0: 0.1 Stdev(dE), Section 9.6); t_min (1e-3; Section 9.6: 1e-5);
+      alpha (0.999995): cooling factor per accepted move. w_distance=10, t_min=1e-5 give
+      Section 9.6's values (the CLI's `--preset dissertation`). allow_intersections: do not reject moves whose faces
       intersect others (Section 9.6 as printed).
   progress: callable(stage, fraction) ("scale", "voxelize", "anneal", "verify").
 Returns (ZomeModel, report): the report of `facet zome approx --report` without the file names

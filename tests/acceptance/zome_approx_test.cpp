@@ -90,8 +90,9 @@ TEST(ZomeApproxCli, WritesAModelThatZomeCheckAccepts) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.zome.json"));
 }
 
-// `--preset close` sets w_d 30 and T_min 1e-3; an explicit --w-distance wins over the preset.
-TEST(ZomeApproxCli, ClosePresetSetsItsWeightsUnlessGiven) {
+// The default preset (close) gives w_d 30 and T_min 1e-3, `--preset dissertation` Section 9.6's
+// 10 and 1e-5; an explicit --w-distance wins over the preset.
+TEST(ZomeApproxCli, PresetSetsItsWeightsUnlessGiven) {
   const auto path = closed_mesh("sphere.obj");
   if (path.empty()) GTEST_SKIP() << "../shared/data/closed/sphere.obj not available";
   facet::test::TempDir dir;
@@ -105,14 +106,17 @@ TEST(ZomeApproxCli, ClosePresetSetsItsWeightsUnlessGiven) {
     return nlohmann::json::parse(in)["options"];
   };
   const auto plain = options("");
-  EXPECT_DOUBLE_EQ(plain["w_d"].get<double>(), 10);
-  EXPECT_DOUBLE_EQ(plain["t_min"].get<double>(), 1e-5);
-  const auto close = options("--preset close");
-  EXPECT_DOUBLE_EQ(close["w_d"].get<double>(), 30);
-  EXPECT_DOUBLE_EQ(close["t_min"].get<double>(), 1e-3);
-  const auto mixed = options("--preset close --w-distance 12");
+  EXPECT_DOUBLE_EQ(plain["w_d"].get<double>(), 30);
+  EXPECT_DOUBLE_EQ(plain["t_min"].get<double>(), 1e-3);
+  const auto dissertation = options("--preset dissertation");
+  EXPECT_DOUBLE_EQ(dissertation["w_d"].get<double>(), 10);
+  EXPECT_DOUBLE_EQ(dissertation["t_min"].get<double>(), 1e-5);
+  const auto mixed = options("--preset dissertation --w-distance 12");
   EXPECT_DOUBLE_EQ(mixed["w_d"].get<double>(), 12);
-  EXPECT_DOUBLE_EQ(mixed["t_min"].get<double>(), 1e-3);
+  EXPECT_DOUBLE_EQ(mixed["t_min"].get<double>(), 1e-5);
+  const auto close = options("--preset close --t-min 1e-4");
+  EXPECT_DOUBLE_EQ(close["w_d"].get<double>(), 30);
+  EXPECT_DOUBLE_EQ(close["t_min"].get<double>(), 1e-4);
 }
 
 // Where the voxelization cannot keep the genus at the asked scale: exit 1 (SolverError) naming

@@ -32,7 +32,9 @@ struct AnnealOptions {
   double t0 = 0;              ///< initial temperature; 0: 0.1 Stdev(dE) of valid proposals (9.6)
   double t0_factor = 0.1;     ///< the 0.1 of T0 = 0.1 Stdev(dE)
   int t0_samples = 400;       ///< valid proposals sampled for Stdev(dE)
-  double t_min = 1e-5;        ///< T_min (Section 9.6)
+  /// T_min. Section 9.6 uses 1e-5 (kDissertationPreset, approx.h); below about 1e-3 almost
+  /// nothing is accepted on the energy's scale, so 1e-3 leaves the budget where E still falls.
+  double t_min = 1e-3;
   Schedule schedule = Schedule::Budget;
   double alpha = 0.999995;    ///< cooling factor per accepted move (Section 9.6; `Accepted`)
   double time_limit = 300;    ///< seconds; <= 0: none

@@ -24,7 +24,7 @@ struct ApproxOptions {
   /// Start from this valid closed Zome mesh instead of the voxelization (its transform relates
   /// it to the input).
   std::optional<zome::ZomeModel> init;
-  EnergyWeights weights;  ///< Section 9.6 defaults; n_target 0 = N0
+  EnergyWeights weights;  ///< Section 9.6's but w_d 30 (kClosePreset); n_target 0 = N0
   AnnealOptions anneal;
   /// The "3-step" strategy of Section 9.6 (thin parts; Figure 9.8): three annealing runs, each
   /// from the previous result with N_target = its node count, the budget split evenly, the
@@ -36,14 +36,18 @@ struct ApproxOptions {
   int strut_samples = 5;  ///< distance samples per strut for the report
 };
 
-/// The "close" preset (`--preset close`): a distance weight three times Section 9.6's and a
-/// T_min where the energy still falls, measured closer to S on the meshes of
-/// docs/zome_approx.md at the same proposal budget.
-struct ClosePreset {
-  double w_distance = 30;
-  double t_min = 1e-3;
+/// The values `--preset` sets: w_d (EnergyWeights::w_distance) and T_min (AnnealOptions::t_min).
+struct Preset {
+  double w_distance;
+  double t_min;
 };
-inline constexpr ClosePreset kClosePreset{};
+/// `--preset close`, the defaults: a distance weight three times Section 9.6's and a T_min where
+/// the energy still falls, measured closer to S at the same budget (docs/zome_approx.md).
+inline constexpr Preset kClosePreset{30, 1e-3};
+/// `--preset dissertation`: Section 9.6's w_d 10 and T_min 1e-5.
+inline constexpr Preset kDissertationPreset{10, 1e-5};
+static_assert(EnergyWeights{}.w_distance == kClosePreset.w_distance && AnnealOptions{}.t_min == kClosePreset.t_min,
+              "the library's defaults are the close preset");
 
 /// One run of the 3-step strategy (ApproxOptions::three_step).
 struct StepReport {

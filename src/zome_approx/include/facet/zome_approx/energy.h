@@ -35,7 +35,9 @@ struct ForbiddenZone {
 };
 
 struct EnergyWeights {
-  double w_distance = 10;      ///< w_d (Section 9.6)
+  /// w_d (Section 9.4). Section 9.6 uses 10 (kDissertationPreset, approx.h); 30 is measured
+  /// closer to S at the same budget (docs/zome_approx.md).
+  double w_distance = 30;
   double w_orientation = 100;  ///< w_o
   double w_fairing = 5;        ///< w_f
   double w_complexity = 1;     ///< w_c
