@@ -189,8 +189,8 @@ Algorithm 9.1 with the Section 9.4 energy and the seven operators of Section 9.5
       the surface (Section 9.4; defaults 1/3, 1.5, 35 and 1/3, 2.5, 15).
   t0: initial temperature (0: 0.1 Stdev(dE), Section 9.6); t_min (1e-3; Section 9.6: 1e-5);
       alpha (0.999995): cooling factor per accepted move. w_distance=10, t_min=1e-5 give
-      Section 9.6's values (the CLI's `--preset dissertation`). allow_intersections: do not reject moves whose faces
-      intersect others (Section 9.6 as printed).
+      Section 9.6's values (the CLI's `--preset dissertation`). allow_intersections: do not
+      reject moves whose faces intersect others (Section 9.6 as printed).
   progress: callable(stage, fraction) ("scale", "voxelize", "anneal", "verify").
 Returns (ZomeModel, report): the report of `facet zome approx --report` without the file names
 (options, similarity, genus, voxelization, initial_model, model, energy, energy_series,
