@@ -44,17 +44,7 @@ void run_panel(PanelCmdOptions& o) {
     p.threads = o.common.threads;
     SigintGuard sigint;
     p.stop = &SigintGuard::flag();
-    PatchPreparation prep;
-    if (!o.component.empty() && o.component != "largest")
-      throw InputError("zome panel: --component must be 'largest'");
-    prep.largest_component = o.component == "largest";
-    prep.cut_seams = o.cut_seams;
-    prep.fill_holes = o.fill_holes;
-    if (!o.cut_plane.empty()) {
-      if (o.cut_plane.size() != 6) throw InputError("zome panel: --cut-plane needs x,y,z,nx,ny,nz");
-      prep.has_cut_plane = true;
-      std::copy(o.cut_plane.begin(), o.cut_plane.end(), prep.cut_plane.begin());
-    }
+    const PatchPreparation prep = preparation_from(o.component, o.cut_plane, o.fill_holes, o.cut_seams);
     PolyMesh mesh = read_mesh(o.input);
     if (prep.any()) {  // Section 10.5: make the input a disk first
       PreparedPatch pp = prepare_patch(mesh, prep);

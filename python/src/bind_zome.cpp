@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <map>
+#include <optional>
 
 #include "common.h"
 #include "facet/core/errors.h"
@@ -11,6 +12,7 @@
 #include "facet/zome/model.h"
 #include "facet/zome/system.h"
 #include "facet/zome_approx/report.h"
+#include "facet/zome_panel/prepare.h"
 #include "facet/zome_panel/report.h"
 
 namespace facet::python {
@@ -203,8 +205,9 @@ void bind_panel(py::module_& m) {
       "panel",
       [](const Mesh& mesh, const py::object& b1, const py::object& faces, const std::string& mode,
          const py::object& plane, int plane_type, const py::object& start, double alpha, int max_depth,
-         int branching, int fill_budget, double time_limit, bool check, int threads,
-         const py::object& progress) {
+         int branching, int fill_budget, double repair_radius, const py::object& cut_plane,
+         const py::object& component, bool fill_holes, bool cut_seams, double time_limit, bool check,
+         int threads, const py::object& progress) {
         zome_panel::PanelOptions p;
         p.b1 = b1.is_none() ? 0 : b1.cast<double>();
         p.target_faces = faces.is_none() ? 0 : faces.cast<int>();
@@ -213,16 +216,26 @@ void bind_panel(py::module_& m) {
         p.max_depth = max_depth;
         p.branching = branching;
         p.fill_budget = fill_budget;
+        p.repair_radius = repair_radius;
         p.time_limit = time_limit;
         if (threads < 0) throw InputError("zome.panel: threads must be >= 0");
         p.threads = threads;
-        zome_panel::require_disk(mesh.mesh, "zome.panel");
+        // Section 10.5: make the input a disk first (zome_panel/prepare.h), as the CLI.
+        const zome_panel::PatchPreparation prep = zome_panel::preparation_from(
+            component.is_none() ? std::string() : component.cast<std::string>(), doubles(cut_plane), fill_holes,
+            cut_seams);
+        std::optional<zome_panel::PreparedPatch> prepared;
+        if (prep.any()) prepared = zome_panel::prepare_patch(mesh.mesh, prep);
+        const PolyMesh& patch = prepared ? prepared->mesh : mesh.mesh;
+        zome_panel::require_disk(patch, "zome.panel");
         auto r = with_stop(progress, [&](Progress& pr, const std::atomic<bool>& stop) {
           p.stop = &stop;
           if (threads > 0) omp_set_num_threads(threads);  // this worker thread's regions only
-          return zome_panel::panel_surface(mesh.mesh, p, pr);
+          return zome_panel::panel_surface(patch, p, pr);
         });
-        json j = zome_panel::report_json(r, p);
+        json j;
+        if (prepared) j["preparation"] = prepared->to_json();
+        j.update(zome_panel::report_json(r, p));
         if (check) {
           zome_panel::PanelVerification v;
           {
@@ -237,7 +250,9 @@ void bind_panel(py::module_& m) {
       py::arg("mesh"), py::arg("b1") = py::none(), py::arg("faces") = py::none(), py::arg("mode") = "free",
       py::arg("plane") = py::none(), py::arg("plane_type") = d.plane_type, py::arg("start") = py::none(),
       py::arg("alpha") = d.alpha, py::arg("max_depth") = d.max_depth, py::arg("branching") = d.branching,
-      py::arg("fill_budget") = d.fill_budget, py::arg("time_limit") = d.time_limit, py::arg("check") = true,
+      py::arg("fill_budget") = d.fill_budget, py::arg("repair_radius") = d.repair_radius,
+      py::arg("cut_plane") = py::none(), py::arg("component") = py::none(), py::arg("fill_holes") = false,
+      py::arg("cut_seams") = false, py::arg("time_limit") = d.time_limit, py::arg("check") = true,
       py::arg("threads") = 0, py::arg("progress") = py::none(),
       R"doc(Panel a disk-topology patch with planar convex Zometool panels (Chapter 10), like
 `facet zome panel`: a harmonic field of arrival times orders an advancing front whose segments
@@ -253,14 +268,21 @@ are filled optimally (Algorithm 10.1) with panels of P (29 triangles, 118 quads,
       centre, Section 10.2).
   alpha (2/3): Cost = (1 - alpha) E_close + alpha E_orient (Section 10.4); max_depth (5):
       panels per segment filling; branching (24): panels tried per active strut; fill_budget
-      (3000): recursion steps per segment filling; time_limit: seconds (0: none), then the
+      (3000): recursion steps per segment filling; repair_radius (1): the k-th deadlock repair
+      in a place deletes the panels within k x this x b2; time_limit: seconds (0: none), then the
       largest valid partial paneling is returned (status "time_limit").
+  Input preparation (Section 10.5, as the CLI's options; applied in this order): cut_plane =
+      (x, y, z, nx, ny, nz) keeps the faces in front of the plane; component="largest" keeps
+      the largest component (after splitting non-manifold vertices into their fans);
+      fill_holes closes every boundary loop but the longest by a fan; cut_seams cuts a patch
+      with several boundary loops open along the shortest paths between them. The report's
+      "preparation" section says what was done.
   check: the independent exact check of the result (check_paneling, zome check, mirror
       symmetry); False skips it (CLI --no-check). threads: OpenMP threads (0: all cores).
       The growing is deterministic (no seed).
   progress: callable(stage, fraction) ("field", "grow", "stats").
 Returns (ZomeModel, report): the report of `facet zome panel --report` without the file names
-(options, result with Table 10.1's columns and timings, mode_table_10_1, panels_by_type,
+(preparation if any, options, result with Table 10.1's columns and timings, mode_table_10_1, panels_by_type,
 verification, status). Raises TopologyError (not a disk), InputError, SolverError (the result
 failed the independent check; its `report` attribute holds the report); Ctrl-C stops the growing and raises KeyboardInterrupt.)doc");
 }

@@ -265,3 +265,36 @@ def test_zome_panel_symmetry_mode_and_bad_options():
         facet.zome.panel(mesh, faces=40, mode="mirror")
     with pytest.raises(facet.TopologyError):
         facet.zome.panel(facet.generate("icosphere"), faces=40)
+
+
+def test_zome_panel_prepares_the_input_as_the_cli(tmp_path, cli):
+    # Section 10.5: a closed sphere is refused; cut open by a plane it panels, the same both ways.
+    src = tmp_path / "sphere.obj"
+    facet.write(str(src), facet.generate("icosphere"))
+    with pytest.raises(facet.TopologyError, match="--cut-plane"):
+        facet.zome.panel(facet.read(str(src)), faces=30, threads=1)
+    run_cli(cli, "zome", "panel", src, "-o", tmp_path / "cli.zome.json", "--report", tmp_path / "cli.json",
+            "--faces", 30, "--threads", 1, "--cut-plane", "0,0,0,0,0,1", "--component", "largest")
+    model, report = facet.zome.panel(facet.read(str(src)), faces=30, threads=1, cut_plane=(0, 0, 0, 0, 0, 1),
+                                     component="largest")
+    facet.zome.write(str(tmp_path / "py.zome.json"), model)
+    assert (tmp_path / "py.zome.json").read_text() == (tmp_path / "cli.zome.json").read_text()
+    cli_report = json.loads((tmp_path / "cli.json").read_text())
+    cli_report.pop("input")
+    assert_same_report(report, cli_report)
+    prep = report["preparation"]
+    assert prep["cut_faces"] > 0 and prep["boundary_loops"] == 1
+    assert report["verification"]["paneling"]["valid"] is True
+    # The nodes lie in front of the cut plane (up to the projection's distance to the patch).
+    assert model.nodes[:, 2].min() > -0.25 * np.ptp(model.nodes[:, 2])
+
+
+def test_zome_panel_preparation_options_are_checked():
+    mesh = facet.generate("icosphere")
+    with pytest.raises(facet.InputError, match="--component"):
+        facet.zome.panel(mesh, faces=30, component="smallest")
+    with pytest.raises(facet.InputError, match="--cut-plane"):
+        facet.zome.panel(mesh, faces=30, cut_plane=(0, 0, 0))
+    # fill_holes alone leaves the sphere closed: refused with the hint of Section 10.5.
+    with pytest.raises(facet.TopologyError, match="closed"):
+        facet.zome.panel(mesh, faces=30, fill_holes=True)

@@ -9,6 +9,7 @@
 #include <queue>
 #include <set>
 
+#include "facet/core/errors.h"
 #include "facet/core/stats.h"
 
 namespace facet::zome_panel {
@@ -269,6 +270,22 @@ PreparedPatch prepare_patch(const PolyMesh& mesh, const PatchPreparation& o) {
   if (o.cut_seams && loops > 1) split_fans(soup, seam_tree(soup, label, loops, r));
   r.mesh = build_polymesh(soup, "prepared patch");
   return r;
+}
+
+PatchPreparation preparation_from(const std::string& component, const std::vector<double>& cut_plane,
+                                  bool fill_holes, bool cut_seams) {
+  PatchPreparation prep;
+  if (!component.empty() && component != "largest")
+    throw InputError("zome panel: --component must be 'largest'");
+  prep.largest_component = component == "largest";
+  prep.cut_seams = cut_seams;
+  prep.fill_holes = fill_holes;
+  if (!cut_plane.empty()) {
+    if (cut_plane.size() != 6) throw InputError("zome panel: --cut-plane needs x,y,z,nx,ny,nz");
+    prep.has_cut_plane = true;
+    std::copy(cut_plane.begin(), cut_plane.end(), prep.cut_plane.begin());
+  }
+  return prep;
 }
 
 json PreparedPatch::to_json() const {

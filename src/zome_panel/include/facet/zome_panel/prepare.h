@@ -8,6 +8,7 @@
 // boundary loops open along the shortest edge paths between its loops.
 #include <array>
 #include <string>
+#include <vector>
 
 #include "facet/core/mesh.h"
 #include "facet/core/report.h"
@@ -37,6 +38,12 @@ struct PreparedPatch {
   double seam_length = 0;     ///< input units
   json to_json() const;
 };
+
+/// The preparation from the CLI's options as given (shared with the Python API): `component`
+/// "" or "largest", `cut_plane` empty or {x, y, z, nx, ny, nz}. Throws InputError with the
+/// CLI's message otherwise.
+PatchPreparation preparation_from(const std::string& component, const std::vector<double>& cut_plane,
+                                  bool fill_holes, bool cut_seams);
 
 /// Applies the preparation; the result still has to pass require_disk (a component of genus
 /// > 0 does not become a disk by seams between its loops). Vertex positions are unchanged; seam
