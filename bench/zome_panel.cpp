@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
   if (names.empty())
     names = {"hemisphere.off", "patch-20.off",    "nefertiti.off",       "three_peaks.off",
              "patch-01.off",   "hand_open.obj",   "lion-head.off",       "cat_head.obj",
-             "demosthenes.obj", "mannequin-devil.off", "falconstatue_open.obj", "suzanne.obj"};
+             "demosthenes.obj", "mannequin-devil.off", "falconstatue_open.obj", "suzanne.obj",
+             "cube_no_bottom.obj", "minimal_surface.obj"};
   const std::filesystem::path dir = std::filesystem::path(FACET_DEFAULT_DATA_DIR) / "patches";
   if (!std::filesystem::exists(dir)) {
     std::printf("{\"skipped\": \"%s not found\"}\n", dir.c_str());

@@ -78,7 +78,8 @@ TEST_P(FreeMode, CompleteValidDiskPaneling) {
 
 INSTANTIATE_TEST_SUITE_P(Patches, FreeMode,
                          ::testing::Values("hemisphere.off", "patch-20.off", "nefertiti.off",
-                                           "cat_head.obj", "demosthenes.obj"),
+                                           "cat_head.obj", "demosthenes.obj", "cube_no_bottom.obj",
+                                           "minimal_surface.obj"),
                          [](const auto& test_info) {
                            std::string n = test_info.param;
                            for (char& c : n)

@@ -66,6 +66,8 @@ void validate(const PanelOptions& o) {
   if (o.fill_budget < 1) throw InputError("zome panel: --fill-budget must be >= 1");
   if (o.time_limit < 0) throw InputError("zome panel: --time-limit must be >= 0");
   if (!(o.repair_radius > 0)) throw InputError("zome panel: --repair-radius must be > 0");
+  if (o.repair_radius_steps < 1) throw InputError("zome panel: --repair-radius-steps must be >= 1");
+  if (!(o.repair_band >= 0)) throw InputError("zome panel: --repair-band must be >= 0");
   if (o.mode == Mode::Symmetry && (o.plane_type < 1 || o.plane_type > 3))
     throw InputError("zome panel: --plane-type must be 1, 2 or 3");
 }
@@ -179,7 +181,7 @@ namespace {
 /// up (a hole, counted in open_places) and returns false.
 bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, int v,
                      std::map<std::array<long, 3>, int>& failures, std::vector<char>& stuck,
-                     GrowOutcome& out) {
+                     GrowOutcome& out, std::string& note) {
   const double longest = zome::kPhi * zome::kPhi;  // b2, the longest strut (Zome units)
   const auto& f = g.front();
   const auto p = g.position(v).to_double();
@@ -208,8 +210,20 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
         g.forbid(q);
         break;
       }
-  g.remove_around(around, k * o.repair_radius * longest);
+  // The repair stays at the front: the radius grows with k only up to repair_radius_steps,
+  // and panels wholly behind the segment's earliest node by more than k x repair_band panel
+  // depths (the spread of G over the panels at the segment) are kept.
+  double g_min = 1;
+  for (int u : around) g_min = std::min(g_min, g.arrival_time(u));
+  const double g_floor = g_min - k * o.repair_band * g.arrival_span(around);
+  const double radius = std::min(k, o.repair_radius_steps) * o.repair_radius * longest;
+  const int before = g.face_count();
+  const int removed = g.remove_around(around, radius, g_floor);
   out.fixes += 1;
+  std::ostringstream s;
+  s << "deadlock repaired (" << out.fixes << " fixes): repair " << k << " here, radius "
+    << radius / longest << " b2, " << removed << " of " << before << " panels deleted";
+  note = s.str();
   if (g.face_count() == 0) g.start(out.initial);
   return true;
 }
@@ -294,10 +308,11 @@ GrowOutcome grow_front(Grower& g, const PanelOptions& o, Progress& progress,
       continue;
     }
     // Deadlock (Section 10.2, "Repairing Deadlocks").
-    if (!repair_deadlock(g, o, c, v, failures, stuck, out)) continue;
+    std::string note;
+    if (!repair_deadlock(g, o, c, v, failures, stuck, out, note)) continue;
     mark_front();
     push_all();
-    progress("grow", -1, "deadlock repaired (" + std::to_string(out.fixes) + " fixes)");
+    progress("grow", -1, note);
   }
   for (std::size_t i = 0; i < g.front().size(); ++i)
     if (!g.finished(i)) out.open_front_nodes += 1;

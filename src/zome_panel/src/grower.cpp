@@ -242,13 +242,15 @@ void Grower::rebuild(const std::vector<int>& keep) {
   front_ = boundary_cycle(halfedges_);
 }
 
-int Grower::remove_around(const std::vector<int>& around, double radius) {
+int Grower::remove_around(const std::vector<int>& around, double radius, double g_floor) {
   const double r2 = radius * radius;
   std::vector<char> removed(faces_.size(), 0);
-  int n_removed = 0;
   for (std::size_t f = 0; f < faces_.size(); ++f) {
     if (!faces_[f].alive) continue;
     const PlacedPanel& p = faces_[f].panel;
+    double g_max = 0;
+    for (int i = 0; i < p.sides; ++i) g_max = std::max(g_max, nodes_[p.nodes[i]].G);
+    if (g_max < g_floor) continue;  // behind the front: kept
     for (int i = 0; i < p.sides && !removed[f]; ++i) {
       const auto a = nodes_[p.nodes[i]].z.to_double();
       for (int v : around) {
@@ -262,6 +264,29 @@ int Grower::remove_around(const std::vector<int>& around, double radius) {
       }
     }
   }
+  return remove_faces(removed);
+}
+
+double Grower::arrival_span(const std::vector<int>& around) const {
+  // The spread of G over the corners of the panels at these nodes: about one panel's depth in
+  // arrival time there.
+  double lo = 1, hi = 0;
+  for (const Face& f : faces_) {
+    if (!f.alive) continue;
+    bool at = false;
+    for (int i = 0; i < f.panel.sides && !at; ++i)
+      at = std::find(around.begin(), around.end(), f.panel.nodes[i]) != around.end();
+    if (!at) continue;
+    for (int i = 0; i < f.panel.sides; ++i) {
+      lo = std::min(lo, nodes_[f.panel.nodes[i]].G);
+      hi = std::max(hi, nodes_[f.panel.nodes[i]].G);
+    }
+  }
+  return hi > lo ? hi - lo : 0;
+}
+
+int Grower::remove_faces(const std::vector<char>& removed) {
+  int n_removed = 0;
   // Replay the surviving faces in growing order, each only if it attaches to the kept disk
   // along one contiguous run of its edges and touches it nowhere else.
   std::vector<int> order;

@@ -71,6 +71,8 @@ json report_json(const PanelResult& r, const PanelOptions& p) {
                        {"branching", p.branching},
                        {"fill_budget", p.fill_budget},
                        {"repair_radius", p.repair_radius},
+                       {"repair_radius_steps", p.repair_radius_steps},
+                       {"repair_band", p.repair_band},
                        {"time_limit", p.time_limit}};
   report["result"] = r.to_json();
   std::string mode_table = p.has_start ? "U/" : "A/";  // Table 10.1's A/F, U/S1, ...

@@ -71,7 +71,10 @@ class Grower {
   /// Deadlock repair (Section 10.2): deletes the panels with a corner within `radius` (Zome
   /// units) of any of `around`, keeps the largest disk that can be rebuilt from the rest in
   /// growing order, rebuilds the front. Returns the number of panels removed.
-  int remove_around(const std::vector<int>& around, double radius);
+  /// Panels all of whose corners have G below `g_floor` (behind the front) are kept.
+  int remove_around(const std::vector<int>& around, double radius, double g_floor = 0);
+  /// max G - min G over the corners of the panels with a corner in `around`.
+  double arrival_span(const std::vector<int>& around) const;
   /// Deadlock repair: the panel (these corners, this orientation) may not be placed again, so
   /// that the re-fill cannot rebuild the configuration that ended in the deadlock.
   void forbid(const PlacedPanel& panel);
@@ -109,6 +112,9 @@ class Grower {
   bool intersects(const State& st, const detail::PanelGeom& g) const;
   void add_face(const PlacedPanel& p);
   void rebuild(const std::vector<int>& keep);
+  /// Deletes the faces marked in `removed` and keeps the largest disk that can be rebuilt
+  /// from the rest in growing order. Returns the number of faces removed.
+  int remove_faces(const std::vector<char>& removed);
   double penalty(const State& st) const;
 
   const PolyMesh& surface_;
