@@ -285,22 +285,26 @@ double Grower::arrival_span(const std::vector<int>& around) const {
   return hi > lo ? hi - lo : 0;
 }
 
-int Grower::remove_faces(const std::vector<char>& removed) {
-  int n_removed = 0;
-  // Replay the surviving faces in growing order, each only if it attaches to the kept disk
-  // along one contiguous run of its edges and touches it nowhere else.
-  std::vector<int> order;
-  for (std::size_t f = 0; f < faces_.size(); ++f)
-    if (faces_[f].alive && !removed[f]) order.push_back(int(f));
-  std::vector<int> keep;
-  std::vector<char> kept(faces_.size(), 0);
+std::vector<int> Grower::replay(const std::vector<int>& order, int seed) const {
+  // The faces of `order` (growing order) added from `seed` on, each only if it attaches to the
+  // kept disk along one contiguous run of its edges and touches it nowhere else.
+  std::vector<int> keep{seed};
+  std::unordered_set<int> kept{seed};
   std::unordered_map<std::uint64_t, int> he;
   std::unordered_map<int, int> used;  // node -> kept faces
+  auto take = [&](int f) {
+    const PlacedPanel& p = faces_[f].panel;
+    for (int i = 0; i < p.sides; ++i) {
+      he[edge_key(p.nodes[i], p.nodes[(i + 1) % p.sides])] = f;
+      used[p.nodes[i]] += 1;
+    }
+  };
+  take(seed);
   bool progress = true;
   while (progress) {
     progress = false;
     for (int f : order) {
-      if (kept[f]) continue;
+      if (kept.count(f)) continue;
       const PlacedPanel& p = faces_[f].panel;
       const int n = p.sides;
       bool ok = true;
@@ -312,29 +316,45 @@ int Grower::remove_faces(const std::vector<char>& removed) {
         shared[i] = he.count(edge_key(b, a)) > 0;
         count += shared[i];
       }
-      if (!keep.empty()) {
-        int runs = 0;
-        for (int i = 0; i < n; ++i) runs += shared[i] && !shared[(i + n - 1) % n];
-        ok = ok && count >= 1 && count < n && runs == 1;
-        for (int i = 0; i < n && ok; ++i) {
-          const bool on_shared = shared[i] || shared[(i + n - 1) % n];
-          if (!on_shared && used.count(p.nodes[i])) ok = false;
-        }
+      int runs = 0;
+      for (int i = 0; i < n; ++i) runs += shared[i] && !shared[(i + n - 1) % n];
+      ok = ok && count >= 1 && count < n && runs == 1;
+      for (int i = 0; i < n && ok; ++i) {
+        const bool on_shared = shared[i] || shared[(i + n - 1) % n];
+        if (!on_shared && used.count(p.nodes[i])) ok = false;
       }
       if (!ok) continue;
-      kept[f] = 1;
+      kept.insert(f);
       keep.push_back(f);
-      for (int i = 0; i < n; ++i) {
-        he[edge_key(p.nodes[i], p.nodes[(i + 1) % n])] = f;
-        used[p.nodes[i]] += 1;
-      }
+      take(f);
       progress = true;
     }
   }
   std::sort(keep.begin(), keep.end());
+  return keep;
+}
+
+int Grower::remove_faces(const std::vector<char>& removed) {
+  // The survivors may fall apart into pieces (the deleted neighbourhood cut a neck of Z): the
+  // replay is seeded with the earliest face of each piece not reached yet (at most 8) and the
+  // largest disk wins, ties to the earliest seed.
+  std::vector<int> order;
   for (std::size_t f = 0; f < faces_.size(); ++f)
-    if (faces_[f].alive && !kept[f]) ++n_removed;
-  rebuild(keep);
+    if (faces_[f].alive && !removed[f]) order.push_back(int(f));
+  std::vector<int> best;
+  std::unordered_set<int> reached;
+  int tries = 0;
+  for (int seed : order) {
+    if (reached.count(seed)) continue;
+    if (++tries > 8) break;
+    std::vector<int> keep = replay(order, seed);
+    for (int f : keep) reached.insert(f);
+    if (keep.size() > best.size()) best.swap(keep);
+  }
+  int n_removed = 0;
+  for (const Face& f : faces_) n_removed += f.alive;
+  n_removed -= int(best.size());
+  rebuild(best);
   return n_removed;
 }
 

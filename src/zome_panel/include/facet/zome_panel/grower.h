@@ -115,6 +115,9 @@ class Grower {
   /// Deletes the faces marked in `removed` and keeps the largest disk that can be rebuilt
   /// from the rest in growing order. Returns the number of faces removed.
   int remove_faces(const std::vector<char>& removed);
+  /// The disk rebuilt from face `seed` by adding faces of `order` that attach along one run of
+  /// their edges and touch it nowhere else; sorted face ids.
+  std::vector<int> replay(const std::vector<int>& order, int seed) const;
   double penalty(const State& st) const;
 
   const PolyMesh& surface_;
