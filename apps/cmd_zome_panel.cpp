@@ -120,9 +120,9 @@ void register_zome_panel(CLI::App& app) {
   sp->add_option("--repair-radius", o->panel.repair_radius,
                  "Deadlock repair: the k-th repair in a place deletes within k x this x b2 (default 1)");
   sp->add_option("--repair-radius-steps", o->panel.repair_radius_steps,
-                 "Deadlock repair: the radius stops growing after this many repairs in a place (default 2)");
+                 "Deadlock repair: the radius stops growing after this many repairs in a place (default 4: never)");
   sp->add_option("--repair-band", o->panel.repair_band,
-                 "Deadlock repair: panels more than k x this panel depths behind the segment are kept (default 0.5)");
+                 "Deadlock repair: > 0 keeps the panels more than k x this panel depths behind the segment (default 0: none)");
   sp->add_option("--time-limit", o->panel.time_limit, "Seconds; then the partial paneling is written (default 0: none)");
   sp->add_flag("--no-check", o->skip_check, "Skip the independent exact check of the result");
   add_common_options(*sp, o->common);

@@ -210,12 +210,16 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
         g.forbid(q);
         break;
       }
-  // The repair stays at the front: the radius grows with k only up to repair_radius_steps,
-  // and panels wholly behind the segment's earliest node by more than k x repair_band panel
-  // depths (the spread of G over the panels at the segment) are kept.
-  double g_min = 1;
-  for (int u : around) g_min = std::min(g_min, g.arrival_time(u));
-  const double g_floor = g_min - k * o.repair_band * g.arrival_span(around);
+  // Optionally the repair stays at the front: the radius grows with k only up to
+  // repair_radius_steps, and with repair_band > 0 panels wholly behind the segment's earliest
+  // node by more than k x repair_band panel depths (the spread of G over the panels at the
+  // segment) are kept.
+  double g_floor = 0;  // G >= 0: nothing is kept
+  if (o.repair_band > 0) {
+    double g_min = 1;
+    for (int u : around) g_min = std::min(g_min, g.arrival_time(u));
+    g_floor = g_min - k * o.repair_band * g.arrival_span(around);
+  }
   const double radius = std::min(k, o.repair_radius_steps) * o.repair_radius * longest;
   const int before = g.face_count();
   const int removed = g.remove_around(around, radius, g_floor);

@@ -51,11 +51,13 @@ struct PanelOptions {
   /// The k-th repair near a place deletes the panels within k * repair_radius * b2 (b2 the
   /// longest strut) of the segment's nodes.
   double repair_radius = 1;
-  /// A repair stays at the front: the radius grows with k up to k = repair_radius_steps only,
-  /// and panels all of whose corners lie more than k x repair_band panel depths (the spread
-  /// of G over the panels at the segment) below the segment's earliest arrival time are kept.
-  int repair_radius_steps = 2;
-  double repair_band = 0.5;
+  /// Variants that keep a repair at the front (off by default: measured worse, see
+  /// docs/zome_panel.md): the radius grows with k up to k = repair_radius_steps only (the
+  /// default, max_repairs_per_place, never caps it), and with repair_band > 0 panels all of
+  /// whose corners lie more than k x repair_band panel depths (the spread of G over the panels
+  /// at the segment) below the segment's earliest arrival time are kept (0: none kept).
+  int repair_radius_steps = 4;
+  double repair_band = 0;
   int max_repairs = 200;
   /// Wall-clock limit in seconds (0: none) and an external stop flag (Ctrl-C): the largest
   /// valid partial paneling grown so far is returned with `complete == false`.
