@@ -256,6 +256,9 @@ GrowOutcome grow_front(Grower& g, const PanelOptions& o, Progress& progress,
   mark_front();
   push_all();
   std::map<std::array<long, 3>, int> failures;
+  // Z before the repairs, at its largest: returned if the growing ends unfinished with less
+  // (repairs near the start can delete most of Z and the re-grown Z can end smaller).
+  std::vector<PlacedPanel> largest;
   while (!pq.empty()) {
     if (stop()) {
       out.stopped = true;
@@ -312,14 +315,26 @@ GrowOutcome grow_front(Grower& g, const PanelOptions& o, Progress& progress,
       continue;
     }
     // Deadlock (Section 10.2, "Repairing Deadlocks").
+    if (g.face_count() > int(largest.size())) largest = g.faces();
     std::string note;
     if (!repair_deadlock(g, o, c, v, failures, stuck, out, note)) continue;
     mark_front();
     push_all();
     progress("grow", -1, note);
   }
-  for (std::size_t i = 0; i < g.front().size(); ++i)
-    if (!g.finished(i)) out.open_front_nodes += 1;
+  auto open_nodes = [&] {
+    int n = 0;
+    for (std::size_t i = 0; i < g.front().size(); ++i) n += !g.finished(i);
+    return n;
+  };
+  out.open_front_nodes = open_nodes();
+  if ((out.stopped || out.open_front_nodes > 0) && int(largest.size()) > g.face_count()) {
+    progress("grow", -1, "unfinished with " + std::to_string(g.face_count()) +
+                             " panels: the largest Z grown, " + std::to_string(largest.size()) +
+                             " panels, is returned");
+    g.restore(largest);
+    out.open_front_nodes = open_nodes();
+  }
   return out;
 }
 

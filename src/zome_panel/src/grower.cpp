@@ -242,6 +242,16 @@ void Grower::rebuild(const std::vector<int>& keep) {
   front_ = boundary_cycle(halfedges_);
 }
 
+void Grower::restore(const std::vector<PlacedPanel>& panels) {
+  faces_.clear();
+  halfedges_.clear();
+  slots_.clear();
+  grid_.clear();
+  for (Node& n : nodes_) n.faces = 0;
+  for (const PlacedPanel& p : panels) add_face(p);
+  front_ = boundary_cycle(halfedges_);
+}
+
 int Grower::remove_around(const std::vector<int>& around, double radius, double g_floor) {
   const double r2 = radius * radius;
   std::vector<char> removed(faces_.size(), 0);

@@ -75,6 +75,9 @@ class Grower {
   int remove_around(const std::vector<int>& around, double radius, double g_floor = 0);
   /// max G - min G over the corners of the panels with a corner in `around`.
   double arrival_span(const std::vector<int>& around) const;
+  /// Replaces Z by these panels (a disk grown earlier, e.g. faces() before a repair), in this
+  /// order; the front is rebuilt.
+  void restore(const std::vector<PlacedPanel>& panels);
   /// Deadlock repair: the panel (these corners, this orientation) may not be placed again, so
   /// that the re-fill cannot rebuild the configuration that ended in the deadlock.
   void forbid(const PlacedPanel& panel);
