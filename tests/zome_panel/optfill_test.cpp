@@ -121,6 +121,31 @@ TEST(OptFill, ForbiddenPanelsAreNotPlacedAgain) {
     EXPECT_EQ(std::count(banned.begin(), banned.end(), canonical(p)), 0);
 }
 
+TEST(DeadlockRepair, KeepsTheLargerSideOfACutAndRestoresAnEarlierZ) {
+  // A strip of five squares A..E in growing order; deleting the two at the node between B and
+  // C leaves {A} and {D, E}: the repair keeps the larger piece (Z stays a disk), and restore()
+  // gives back the earlier Z with its front.
+  Flat f;
+  Grower g(f.mesh, f.proj, f.field, f.frame, f.options);
+  const ZVec x = ZVec(zome::ZNumber(2, 0), zome::ZNumber(), zome::ZNumber());
+  std::vector<PlacedPanel> strip;
+  for (int i = 0; i < 5; ++i) strip.push_back(square(g, x * (i - 2)));
+  g.restore(strip);
+  ASSERT_EQ(g.face_count(), 5);
+  EXPECT_EQ(g.front().size(), 12u);
+  const int between = strip[1].nodes[1];  // corner shared by B and C
+  ASSERT_EQ(between, strip[2].nodes[0]);
+  EXPECT_EQ(g.remove_around({between}, 0.1), 3);
+  const auto kept = g.faces();
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[0].nodes, strip[3].nodes);
+  EXPECT_EQ(kept[1].nodes, strip[4].nodes);
+  EXPECT_EQ(g.front().size(), 6u);
+  g.restore(strip);
+  EXPECT_EQ(g.face_count(), 5);
+  EXPECT_EQ(g.front().size(), 12u);
+}
+
 TEST(OptFill, NoFillingWithinTooSmallDepth) {
   Flat f;
   f.options.max_depth = 1;
