@@ -44,17 +44,7 @@ void run_panel(PanelCmdOptions& o) {
     p.threads = o.common.threads;
     SigintGuard sigint;
     p.stop = &SigintGuard::flag();
-    PatchPreparation prep;
-    if (!o.component.empty() && o.component != "largest")
-      throw InputError("zome panel: --component must be 'largest'");
-    prep.largest_component = o.component == "largest";
-    prep.cut_seams = o.cut_seams;
-    prep.fill_holes = o.fill_holes;
-    if (!o.cut_plane.empty()) {
-      if (o.cut_plane.size() != 6) throw InputError("zome panel: --cut-plane needs x,y,z,nx,ny,nz");
-      prep.has_cut_plane = true;
-      std::copy(o.cut_plane.begin(), o.cut_plane.end(), prep.cut_plane.begin());
-    }
+    const PatchPreparation prep = preparation_from(o.component, o.cut_plane, o.fill_holes, o.cut_seams);
     PolyMesh mesh = read_mesh(o.input);
     if (prep.any()) {  // Section 10.5: make the input a disk first
       PreparedPatch pp = prepare_patch(mesh, prep);
@@ -129,6 +119,10 @@ void register_zome_panel(CLI::App& app) {
   sp->add_option("--fill-budget", o->panel.fill_budget, "Recursion steps per segment filling (default 3000)");
   sp->add_option("--repair-radius", o->panel.repair_radius,
                  "Deadlock repair: the k-th repair in a place deletes within k x this x b2 (default 1)");
+  sp->add_option("--repair-radius-steps", o->panel.repair_radius_steps,
+                 "Deadlock repair: the radius stops growing after this many repairs in a place (default 4: never)");
+  sp->add_option("--repair-band", o->panel.repair_band,
+                 "Deadlock repair: > 0 keeps the panels more than k x this panel depths behind the segment (default 0: none)");
   sp->add_option("--time-limit", o->panel.time_limit, "Seconds; then the partial paneling is written (default 0: none)");
   sp->add_flag("--no-check", o->skip_check, "Skip the independent exact check of the result");
   add_common_options(*sp, o->common);
