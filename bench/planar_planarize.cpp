@@ -12,7 +12,8 @@
 //                                               N = 320: 102400 quads)
 // Options after the mode: --warm-start N (default: the library's), --time-limit S,
 // --solver auto|newton|ipopt (default auto: Newton on the points-only form, Ipopt on failure),
-// --kkt auto|mumps|cholesky (the Newton path's KKT factorization; default auto: MUMPS).
+// --kkt auto|mumps|cholesky (the Newton path's KKT factorization; default auto: MUMPS),
+// --trace L (the solver's print level: 1 iterations, 6 every factorization).
 // Prints one Markdown row per run; figures go into the issue note with the machine.
 #include <sys/resource.h>
 
@@ -36,7 +37,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int g_warm = -1, g_subdivide = 0;
+int g_warm = -1, g_subdivide = 0, g_print_level = 0;
 double g_time_limit = 0;
 vtpi::SolverMethod g_method = vtpi::SolverMethod::Auto;
 vtpi::KktFactorization g_kkt = vtpi::KktFactorization::Auto;
@@ -65,6 +66,7 @@ void run(const std::string& name, const PolyMesh& mesh, const std::string& prese
   o.solver.time_limit = g_time_limit;
   o.solver.method = g_method;
   o.solver.kkt_factorization = g_kkt;
+  o.solver.print_level = g_print_level;
   Stopwatch clock;
   const double cpu0 = cpu_seconds();
   const auto r = planar::planarize(mesh, o, Progress::none());
@@ -101,6 +103,7 @@ int main(int argc, char** argv) {
       g_kkt = k == "mumps" ? vtpi::KktFactorization::Mumps : k == "cholesky" ? vtpi::KktFactorization::Cholesky
                                                                                : vtpi::KktFactorization::Auto;
     }
+    else if (!std::strcmp(argv[i], "--trace") && i + 1 < argc) g_print_level = std::atoi(argv[++i]);
     else pos.push_back(argv[i]);
   }
   try {

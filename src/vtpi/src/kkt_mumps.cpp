@@ -30,15 +30,13 @@ void MumpsLdlt::analyze(const SpMat& lower, bool amd) {
 
 bool MumpsLdlt::factorize(const double* values) {
   std::copy(values, values + values_.size(), values_.begin());
-  for (int attempt = 0; attempt < 4; ++attempt) {
-    id_.job = 2;
-    dmumps_c(&id_);
-    if (id_.info[0] == -8 || id_.info[0] == -9) {  // workspace too small: grow and retry
-      id_.icntl[13] *= 4;
-      continue;
-    }
-    break;
-  }
+  // No retry with a larger workspace where MUMPS runs out of it (INFO(1) = -8, -9): that only
+  // happens with masses of delayed pivots, where a retry runs for minutes in one factorization
+  // (the generated 160 x 160 twisted grid); the caller treats the failure like a wrong inertia
+  // (more regularization, or the row-projected Hessian).
+  id_.job = 2;
+  dmumps_c(&id_);
+  if (id_.info[0] == -8 || id_.info[0] == -9) ++workspace_failures_;
   return id_.info[0] >= 0;
 }
 

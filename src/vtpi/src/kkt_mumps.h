@@ -69,12 +69,16 @@ class MumpsLdlt {
   bool factorize(const double* values);
   int negative_pivots() const { return id_.infog[11]; }
   int null_pivots() const { return id_.infog[27]; }
+  /// Factorizations that ran out of MUMPS's workspace (ICNTL(14) = 100 %; not retried).
+  int workspace_failures() const { return workspace_failures_; }
+  /// INFOG(13): pivots delayed by the threshold test in the last factorization.
+  int delayed_pivots() const { return id_.infog[12]; }
   Eigen::VectorXd solve(const Eigen::VectorXd& b);
 
  private:
   DMUMPS_STRUC_C id_{};
   bool init_ = false;
-  int n_ = 0;
+  int n_ = 0, workspace_failures_ = 0;
   std::vector<MUMPS_INT> irn_, jcn_;
   std::vector<double> values_;
 };

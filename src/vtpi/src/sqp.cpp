@@ -306,8 +306,9 @@ int Sqp::factorize(double dw) {
   ++factorizations_;
   t_factor_ += fw.seconds();
   if (o_.print_level > 5)
-    std::fprintf(stderr, "  factorize dw %.2e dc %.1e: ok %d, negative pivots %d (want %d), null %d\n", dw, delta_c_, ok,
-                 kkt_solver_.negative_pivots(), m_, kkt_solver_.null_pivots());
+    std::fprintf(stderr, "  factorize dw %.2e dc %.1e: ok %d, negative pivots %d (want %d), null %d, delayed %d, %.2f s\n",
+                 dw, delta_c_, ok, kkt_solver_.negative_pivots(), m_, kkt_solver_.null_pivots(),
+                 kkt_solver_.kind == KktSolver::Kind::Mumps ? kkt_solver_.full.delayed_pivots() : 0, fw.seconds());
   if (!ok || kkt_solver_.null_pivots() > 0) return -1;
   return kkt_solver_.negative_pivots() == m_ ? 1 : 0;
 }
