@@ -10,7 +10,8 @@ PACKAGES=(
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev  # AABB trees, exact predicates, VSA
   coinor-libipopt-dev      # Ipopt 3.11 with MUMPS (QCQP solver of Part I/II)
   libmumps-seq-dev         # MUMPS itself, used directly by the VTPI Newton path
-  libsuitesparse-dev       # CHOLMOD: supernodal Cholesky of the points-only Newton system
+  libsuitesparse-dev       # CHOLMOD: supernodal Cholesky of the points-only Newton system, and METIS
+                           # (CHOLMOD links it) for the pivot order of its MUMPS KKT factorization
   libopenblas0-pthread     # optimized BLAS for MUMPS (see shared/notes/measurements.md)
   libcli11-dev             # argument parsing
   nlohmann-json3-dev       # reports, .zome.json

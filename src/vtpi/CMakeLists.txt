@@ -9,7 +9,8 @@ find_path(DMUMPS_INCLUDE_DIR dmumps_c.h REQUIRED)
 find_library(DMUMPS_LIBRARY dmumps_seq REQUIRED)
 target_include_directories(facet_vtpi PRIVATE ${DMUMPS_INCLUDE_DIR})
 target_link_libraries(facet_vtpi PUBLIC facet_core PkgConfig::IPOPT PRIVATE ${DMUMPS_LIBRARY} facet_warnings)
-# CHOLMOD (SuiteSparse), the supernodal Cholesky of the points-only Newton path (facet/vtpi/detail/augmented_cholesky.h).
+# CHOLMOD (SuiteSparse), the supernodal Cholesky of the points-only Newton path (facet/vtpi/detail/augmented_cholesky.h),
+# and its METIS interface (cholmod_metis) for the pivot order of the MUMPS KKT factorization.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)

@@ -1,10 +1,41 @@
-// MumpsLdlt (kkt_mumps.h): MUMPS, sequential, the same library Ipopt uses.
+// MumpsLdlt (kkt_mumps.h): MUMPS, sequential, the same library Ipopt uses, with METIS's
+// nested dissection (through CHOLMOD) as its pivot order.
+#include <cholmod.h>
+
 #include <cmath>
 #include <string>
 
 #include "kkt_mumps.h"
 
 namespace facet::vtpi::detail {
+
+namespace {
+
+/// METIS_NodeND through CHOLMOD on the symmetric matrix of lower triangle `lower`: the
+/// position (1-based, MUMPS's PERM_IN) of each index in the pivot order; empty if CHOLMOD fails.
+std::vector<MUMPS_INT> metis_positions(SpMat lower) {
+  lower.makeCompressed();
+  cholmod_common cc;
+  cholmod_start(&cc);
+  cc.print = 0;
+  cholmod_sparse A{};
+  A.nrow = A.ncol = static_cast<std::size_t>(lower.rows());
+  A.nzmax = static_cast<std::size_t>(lower.nonZeros());
+  A.p = lower.outerIndexPtr(), A.i = lower.innerIndexPtr(), A.x = lower.valuePtr();
+  A.stype = -1;  // the lower triangle of a symmetric matrix
+  A.itype = CHOLMOD_INT, A.xtype = CHOLMOD_REAL, A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1, A.packed = 1;
+  std::vector<int> order(lower.rows());
+  const bool ok = cholmod_metis(&A, nullptr, 0, 1, order.data(), &cc);
+  cholmod_finish(&cc);
+  std::vector<MUMPS_INT> pos;
+  if (!ok) return pos;
+  pos.resize(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) pos[order[k]] = static_cast<MUMPS_INT>(k + 1);
+  return pos;
+}
+
+}  // namespace
 
 void MumpsLdlt::analyze(const SpMat& lower, bool amd) {
   id_ = DMUMPS_STRUC_C{};
@@ -15,6 +46,13 @@ void MumpsLdlt::analyze(const SpMat& lower, bool amd) {
   id_.icntl[13] = 100;  // ICNTL(14): workspace margin (%)
   id_.cntl[0] = 1e-2;   // CNTL(1): threshold pivoting (MUMPS default for symmetric indefinite)
   if (amd) id_.icntl[6] = 0, id_.icntl[7] = 0;
+  // METIS's order (ICNTL(7) = 1, a user permutation): on the points-only KKT matrix of the gear
+  // after one Catmull-Clark step 15.9 M factor entries and 4.8 GFlop per factorization against
+  // 19.7 M and 9.6 GFlop for MUMPS's own choice there (AMF); Debian's sequential MUMPS has no
+  // METIS of its own. Where CHOLMOD fails, MUMPS orders by itself.
+  if (!amd && lower.rows() > 0 &&
+      (perm_in_ = metis_positions(lower)).size() == static_cast<std::size_t>(lower.rows()))
+    id_.icntl[6] = 1, id_.perm_in = perm_in_.data();
   n_ = lower.rows();
   irn_.clear(), jcn_.clear();
   for (int c = 0; c < lower.outerSize(); ++c)

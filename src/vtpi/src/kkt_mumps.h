@@ -53,8 +53,9 @@ class Kkt {
 };
 
 /// MUMPS (sequential, the same library Ipopt uses) on a symmetric matrix given by its lower
-/// triangle: analysis once, then numerical factorization with threshold pivoting (1x1 and 2x2)
-/// and the number of negative pivots (the inertia).
+/// triangle: analysis once (pivot order: METIS's nested dissection, computed through CHOLMOD),
+/// then numerical factorization with threshold pivoting (1x1 and 2x2) and the number of
+/// negative pivots (the inertia).
 class MumpsLdlt {
  public:
   ~MumpsLdlt() {
@@ -63,7 +64,8 @@ class MumpsLdlt {
       dmumps_c(&id_);
     }
   }
-  /// amd: AMD ordering and no scaling (ICNTL(7) = 0, ICNTL(8) = 0), cheaper on small systems.
+  /// amd: MUMPS's AMD ordering and no scaling (ICNTL(7) = 0, ICNTL(8) = 0), cheaper on small
+  /// systems; otherwise METIS's order (MUMPS's own choice where CHOLMOD's METIS fails).
   void analyze(const SpMat& lower, bool amd = false);
   /// Values in the order of the analyzed lower triangle. Returns false if MUMPS failed.
   bool factorize(const double* values);
@@ -79,7 +81,7 @@ class MumpsLdlt {
   DMUMPS_STRUC_C id_{};
   bool init_ = false;
   int n_ = 0, workspace_failures_ = 0;
-  std::vector<MUMPS_INT> irn_, jcn_;
+  std::vector<MUMPS_INT> irn_, jcn_, perm_in_;
   std::vector<double> values_;
 };
 
