@@ -11,6 +11,8 @@ namespace facet::vtpi::detail {
 
 namespace {
 
+constexpr int kMetisMinRows = 10000;
+
 /// METIS_NodeND through CHOLMOD on the symmetric matrix of lower triangle `lower`: the
 /// position (1-based, MUMPS's PERM_IN) of each index in the pivot order; empty if CHOLMOD fails.
 std::vector<MUMPS_INT> metis_positions(SpMat lower) {
@@ -46,11 +48,12 @@ void MumpsLdlt::analyze(const SpMat& lower, bool amd) {
   id_.icntl[13] = 100;  // ICNTL(14): workspace margin (%)
   id_.cntl[0] = 1e-2;   // CNTL(1): threshold pivoting (MUMPS default for symmetric indefinite)
   if (amd) id_.icntl[6] = 0, id_.icntl[7] = 0;
-  // METIS's order (ICNTL(7) = 1, a user permutation): on the points-only KKT matrix of the gear
-  // after one Catmull-Clark step 15.9 M factor entries and 4.8 GFlop per factorization against
-  // 19.7 M and 9.6 GFlop for MUMPS's own choice there (AMF); Debian's sequential MUMPS has no
-  // METIS of its own. Where CHOLMOD fails, MUMPS orders by itself.
-  if (!amd && lower.rows() > 0 &&
+  // METIS's order (ICNTL(7) = 1, a user permutation) from 10000 rows up: on the points-only KKT
+  // matrix of the gear after one Catmull-Clark step 15.9 M factor entries and 4.8 GFlop per
+  // factorization against 19.7 M and 9.6 GFlop for MUMPS's own choice there (AMF); below, AMF
+  // is faster (fandisk, about 3000 rows: 0.30 against 0.35 s CPU for the solve). Debian's
+  // sequential MUMPS has no METIS of its own. Where CHOLMOD fails, MUMPS orders by itself.
+  if (!amd && lower.rows() >= kMetisMinRows &&
       (perm_in_ = metis_positions(lower)).size() == static_cast<std::size_t>(lower.rows()))
     id_.icntl[6] = 1, id_.perm_in = perm_in_.data();
   n_ = lower.rows();

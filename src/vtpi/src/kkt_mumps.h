@@ -53,7 +53,8 @@ class Kkt {
 };
 
 /// MUMPS (sequential, the same library Ipopt uses) on a symmetric matrix given by its lower
-/// triangle: analysis once (pivot order: METIS's nested dissection, computed through CHOLMOD),
+/// triangle: analysis once (pivot order: from 10000 rows up METIS's nested dissection, computed
+/// through CHOLMOD; below, MUMPS's own),
 /// then numerical factorization with threshold pivoting (1x1 and 2x2) and the number of
 /// negative pivots (the inertia).
 class MumpsLdlt {
@@ -65,7 +66,8 @@ class MumpsLdlt {
     }
   }
   /// amd: MUMPS's AMD ordering and no scaling (ICNTL(7) = 0, ICNTL(8) = 0), cheaper on small
-  /// systems; otherwise METIS's order (MUMPS's own choice where CHOLMOD's METIS fails).
+  /// systems; otherwise METIS's order from 10000 rows up (MUMPS's own choice below, or where
+  /// CHOLMOD's METIS fails).
   void analyze(const SpMat& lower, bool amd = false);
   /// Values in the order of the analyzed lower triangle. Returns false if MUMPS failed.
   bool factorize(const double* values);
