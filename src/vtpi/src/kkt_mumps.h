@@ -53,8 +53,10 @@ class Kkt {
 };
 
 /// MUMPS (sequential, the same library Ipopt uses) on a symmetric matrix given by its lower
-/// triangle: analysis once, then numerical factorization with threshold pivoting (1x1 and 2x2)
-/// and the number of negative pivots (the inertia).
+/// triangle: analysis once (pivot order: from 10000 rows up METIS's nested dissection, computed
+/// through CHOLMOD; below, MUMPS's own),
+/// then numerical factorization with threshold pivoting (1x1 and 2x2) and the number of
+/// negative pivots (the inertia).
 class MumpsLdlt {
  public:
   ~MumpsLdlt() {
@@ -63,19 +65,25 @@ class MumpsLdlt {
       dmumps_c(&id_);
     }
   }
-  /// amd: AMD ordering and no scaling (ICNTL(7) = 0, ICNTL(8) = 0), cheaper on small systems.
+  /// amd: MUMPS's AMD ordering and no scaling (ICNTL(7) = 0, ICNTL(8) = 0), cheaper on small
+  /// systems; otherwise METIS's order from 10000 rows up (MUMPS's own choice below, or where
+  /// CHOLMOD's METIS fails).
   void analyze(const SpMat& lower, bool amd = false);
   /// Values in the order of the analyzed lower triangle. Returns false if MUMPS failed.
   bool factorize(const double* values);
   int negative_pivots() const { return id_.infog[11]; }
   int null_pivots() const { return id_.infog[27]; }
+  /// Factorizations that ran out of MUMPS's workspace (ICNTL(14) = 100 %; not retried).
+  int workspace_failures() const { return workspace_failures_; }
+  /// INFOG(13): pivots delayed by the threshold test in the last factorization.
+  int delayed_pivots() const { return id_.infog[12]; }
   Eigen::VectorXd solve(const Eigen::VectorXd& b);
 
  private:
   DMUMPS_STRUC_C id_{};
   bool init_ = false;
-  int n_ = 0;
-  std::vector<MUMPS_INT> irn_, jcn_;
+  int n_ = 0, workspace_failures_ = 0;
+  std::vector<MUMPS_INT> irn_, jcn_, perm_in_;
   std::vector<double> values_;
 };
 
