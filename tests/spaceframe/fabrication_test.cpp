@@ -165,3 +165,30 @@ TEST(SpaceFrameFabrication, MergingNeverCollapsesADualFace) {
     EXPECT_GE(distinct.size(), 3u) << "face " << f;
   }
 }
+
+// simple_dual_faces (independent of the triangulation the separation rounds use) names a dual
+// face made a bow-tie by swapping two of its consecutive nodes, and only faces that hold one of
+// them.
+TEST(SpaceFrameFabrication, NamesABowTieDualFace) {
+  PolyMesh mesh;
+  const SpaceFrameResult r = hemisphere_frame(mesh);
+  const FabricationLimits lim;
+  EXPECT_TRUE(condition(verify_space_frame(mesh, r.dual, r.struts, lim), "simple_dual_faces").pass());
+  std::size_t f0 = 0;
+  while (f0 < r.dual.faces.size() && r.dual.faces[f0].size() < 4) ++f0;
+  ASSERT_LT(f0, r.dual.faces.size());
+  const int a = r.dual.faces[f0][1], b = r.dual.faces[f0][2];
+  PolygonSoup bad = r.dual;
+  std::swap(bad.points[a], bad.points[b]);
+  const FabricationReport f = verify_space_frame(mesh, bad, r.struts, lim);
+  const auto& named = condition(f, "simple_dual_faces");
+  EXPECT_NE(std::find(named.elements.begin(), named.elements.end(), static_cast<long>(f0)),
+            named.elements.end())
+      << "face " << f0;
+  for (long g : named.elements) {
+    const auto& c = r.dual.faces[g];
+    const bool holds =
+        std::find(c.begin(), c.end(), a) != c.end() || std::find(c.begin(), c.end(), b) != c.end();
+    EXPECT_TRUE(holds) << "face " << g;
+  }
+}

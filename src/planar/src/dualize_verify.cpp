@@ -1,11 +1,14 @@
 // Fabrication conditions of a planar dual mesh (issue #18, item 2; Section 3.4 names
 // non-self-intersecting duals an open problem): computed from the coordinates alone with core's
-// planarity measure and CGAL's exact self-intersection test, nothing of the VTPI solve.
+// planarity measure, the independent simple-polygon test (verify_polygon.h; not the
+// triangulation the repair uses) and CGAL's exact self-intersection test for face pairs, nothing
+// of the VTPI solve.
 #include <vector>
 
 #include "facet/core/metrics.h"
 #include "facet/core/self_intersections.h"
 #include "facet/planar/dualize.h"
+#include "facet/planar/verify_polygon.h"
 
 namespace facet::planar {
 
@@ -16,9 +19,16 @@ FabricationReport verify_dual(const PolyMesh& dual, double planarity_tolerance) 
   for (std::size_t f = 0; f < pl.size(); ++f)
     if (!(pl[f] <= planarity_tolerance)) non_planar.push_back(static_cast<long>(f));
   r.add("planar_faces", "every face planar (k-gon planarity <= tolerance)", "face", non_planar);
+  std::vector<Vec3> pts;
+  for (auto v : dual.vertices()) pts.push_back(to_eigen(dual.point(v)));
+  std::vector<long> non_simple;
+  for (auto f : dual.faces()) {
+    std::vector<int> cycle;
+    for (auto v : dual.fv_range(f)) cycle.push_back(v.idx());
+    if (!simple_polygon(pts, cycle)) non_simple.push_back(f.idx());
+  }
+  r.add("simple_faces", "every face a simple polygon in its plane (no bow-ties)", "face", non_simple);
   const SelfIntersectionElements e = find_self_intersections(dual);
-  r.add("simple_faces", "every face a simple polygon in its plane (no bow-ties)", "face",
-        std::vector<long>(e.non_simple_faces.begin(), e.non_simple_faces.end()));
   std::vector<long> pairs;
   for (const auto& [a, b] : e.face_pairs) pairs.push_back(a), pairs.push_back(b);
   r.add("no_self_intersections", "no two faces intersect except along shared edges/vertices",

@@ -11,6 +11,7 @@
 #include "facet/core/geometry.h"
 #include "facet/core/metrics.h"
 #include "facet/core/self_intersections.h"
+#include "facet/planar/verify_polygon.h"
 #include "facet/spaceframe/spaceframe.h"
 #include "facet/spaceframe/verify_layers.h"
 
@@ -126,38 +127,32 @@ FabricationReport verify_space_frame(const PolyMesh& primal, const PolygonSoup& 
       while (c.size() > 1 && c.front() == c.back()) c.pop_back();
       welded.faces.push_back(c);
     }
-    // A face collapsed to fewer than 3 distinct nodes is no polygon: not simple, and left out
-    // of the mesh for the pair test.
-    std::vector<int> collapsed, kept_face;
+    // Simple faces: the independent test (verify_polygon.h), not the triangulation the
+    // separation rounds and the pair test use. A face collapsed to fewer than 3 distinct nodes
+    // is no polygon: not simple, and left out of the mesh for the pair test.
+    std::vector<long> non_simple;
+    std::vector<int> kept_face;
     PolygonSoup polygons{welded.points, {}};
     for (std::size_t f = 0; f < welded.faces.size(); ++f) {
-      if (welded.faces[f].size() < 3) {
-        collapsed.push_back(static_cast<int>(f));
-        continue;
-      }
+      if (!planar::simple_polygon(welded.points, welded.faces[f]))
+        non_simple.push_back(static_cast<long>(f));
+      if (welded.faces[f].size() < 3) continue;
       kept_face.push_back(static_cast<int>(f));
       polygons.faces.push_back(welded.faces[f]);
     }
-    welded = std::move(polygons);
-    SelfIntersectionElements e;
+    // Face pairs: CGAL's exact self-intersection test on the welded layer; a layer that is not
+    // a manifold polygon mesh once welded is not pair-tested (its faces are named above or by
+    // the other conditions).
+    std::vector<std::array<int, 2>> face_pairs;
     try {
-      e = find_self_intersections(build_polymesh(welded, "dual layer"));
-      for (int& f : e.non_simple_faces) f = kept_face[f];
-      for (auto& pr : e.face_pairs) pr = {kept_face[pr[0]], kept_face[pr[1]]};
+      for (const auto& pr : find_self_intersections(build_polymesh(polygons, "dual layer")).face_pairs)
+        face_pairs.push_back({kept_face[pr[0]], kept_face[pr[1]]});
     } catch (const InputError&) {
-      // Not a manifold polygon mesh once welded: every face is tested on its own below.
-      for (std::size_t f = 0; f < welded.faces.size(); ++f) {
-        PolygonSoup one{welded.points, {welded.faces[f]}};
-        if (!find_self_intersections(build_polymesh(one, "dual face")).non_simple_faces.empty())
-          e.non_simple_faces.push_back(kept_face[f]);
-      }
     }
-    e.non_simple_faces.insert(e.non_simple_faces.end(), collapsed.begin(), collapsed.end());
-    std::sort(e.non_simple_faces.begin(), e.non_simple_faces.end());
     r.add("simple_dual_faces", "every dual face a simple polygon in its plane (no bow-ties)", "face",
-          std::vector<long>(e.non_simple_faces.begin(), e.non_simple_faces.end()));
+          non_simple);
     std::vector<long> pairs;
-    for (const auto& [a, b] : e.face_pairs) pairs.push_back(a), pairs.push_back(b);
+    for (const auto& [a, b] : face_pairs) pairs.push_back(a), pairs.push_back(b);
     r.add("no_dual_self_intersections", "no two dual faces intersect except where they meet",
           "face_pair", pairs, 2);
   }
