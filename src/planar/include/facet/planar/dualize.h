@@ -136,10 +136,11 @@ struct DualizeResult {
 };
 
 /// The fabrication conditions of a planar dual mesh, from its coordinates alone (core's
-/// metrics and exact self-intersection test; nothing of the solver): "planar_faces" (k-gon
-/// planarity <= `planarity_tolerance`, element: face), "simple_faces" (every face a simple
-/// polygon in its plane, face), "no_self_intersections" (no two faces intersect other than in
-/// shared vertices/edges, face_pair). Face ids are the output face ids (= input vertex ids).
+/// metrics, simple_polygon() of verify_polygon.h, core's exact self-intersection test for face
+/// pairs; nothing of the solver): "planar_faces" (k-gon planarity <= `planarity_tolerance`,
+/// element: face), "simple_faces" (every face a simple polygon in its plane, face),
+/// "no_self_intersections" (no two faces intersect other than in shared vertices/edges,
+/// face_pair). Face ids are the output face ids (= input vertex ids).
 FabricationReport verify_dual(const PolyMesh& dual, double planarity_tolerance);
 
 DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& options, Progress& progress);
