@@ -207,7 +207,8 @@ void bind_panel(py::module_& m) {
       "panel",
       [](const Mesh& mesh, const py::object& b1, const py::object& faces, const std::string& mode,
          const py::object& plane, int plane_type, const py::object& start, double alpha, int max_depth,
-         int branching, int fill_budget, double repair_radius, const py::object& cut_plane,
+         int branching, int fill_budget, double repair_radius, int repair_radius_steps, double repair_band,
+         const py::object& cut_plane,
          const py::object& component, bool fill_holes, bool cut_seams, double time_limit, bool check,
          int threads, const py::object& progress) {
         zome_panel::PanelOptions p;
@@ -219,6 +220,8 @@ void bind_panel(py::module_& m) {
         p.branching = branching;
         p.fill_budget = fill_budget;
         p.repair_radius = repair_radius;
+        p.repair_radius_steps = repair_radius_steps;
+        p.repair_band = repair_band;
         p.time_limit = time_limit;
         if (threads < 0) throw InputError("zome.panel: threads must be >= 0");
         p.threads = threads;
@@ -253,6 +256,7 @@ void bind_panel(py::module_& m) {
       py::arg("plane") = py::none(), py::arg("plane_type") = d.plane_type, py::arg("start") = py::none(),
       py::arg("alpha") = d.alpha, py::arg("max_depth") = d.max_depth, py::arg("branching") = d.branching,
       py::arg("fill_budget") = d.fill_budget, py::arg("repair_radius") = d.repair_radius,
+      py::arg("repair_radius_steps") = d.repair_radius_steps, py::arg("repair_band") = d.repair_band,
       py::arg("cut_plane") = py::none(), py::arg("component") = py::none(), py::arg("fill_holes") = false,
       py::arg("cut_seams") = false, py::arg("time_limit") = d.time_limit, py::arg("check") = true,
       py::arg("threads") = 0, py::arg("progress") = py::none(),
@@ -271,7 +275,9 @@ are filled optimally (Algorithm 10.1) with panels of P (29 triangles, 118 quads,
   alpha (2/3): Cost = (1 - alpha) E_close + alpha E_orient (Section 10.4); max_depth (5):
       panels per segment filling; branching (24): panels tried per active strut; fill_budget
       (3000): recursion steps per segment filling; repair_radius (1): the k-th deadlock repair
-      in a place deletes the panels within k x this x b2; time_limit: seconds (0: none), then the
+      in a place deletes the panels within min(k, repair_radius_steps) x this x b2
+      (repair_radius_steps 4); repair_band (0: off): panels more than k x this panel depths
+      behind the segment are kept; time_limit: seconds (0: none), then the
       largest valid partial paneling is returned (status "time_limit").
   Input preparation (Section 10.5, as the CLI's options; applied in this order): cut_plane =
       (x, y, z, nx, ny, nz) keeps the faces in front of the plane; component="largest" keeps

@@ -265,6 +265,11 @@ def test_zome_panel_symmetry_mode_and_bad_options():
         facet.zome.panel(mesh, faces=40, mode="mirror")
     with pytest.raises(facet.TopologyError):
         facet.zome.panel(facet.generate("icosphere"), faces=40)
+    with pytest.raises(facet.InputError, match="--repair-radius-steps"):
+        facet.zome.panel(mesh, faces=40, repair_radius_steps=0)
+    _, report = facet.zome.panel(mesh, faces=40, threads=1, repair_radius_steps=2, repair_band=0.5)
+    assert report["options"]["repair_radius_steps"] == 2
+    assert report["options"]["repair_band"] == 0.5
 
 
 def test_zome_panel_prepares_the_input_as_the_cli(tmp_path, cli):

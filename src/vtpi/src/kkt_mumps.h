@@ -87,8 +87,4 @@ class MumpsLdlt {
   std::vector<double> values_;
 };
 
-/// The global system left by CondensedLdlt on plane unknowns (n_i, h_i) and unit-normal rows
-/// (ours): [A, B^T; B, 0] with one row b_i^T dn_i = r_i per plane. With dn_i = T_i t_i +
-/// b_i r_i / |b_i|^2 (T_i an orthonormal basis of b_i's complement) the rows are met exactly and
-
 }  // namespace facet::vtpi::detail
