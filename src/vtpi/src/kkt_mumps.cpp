@@ -71,13 +71,20 @@ void MumpsLdlt::analyze(const SpMat& lower, bool amd) {
 
 bool MumpsLdlt::factorize(const double* values) {
   std::copy(values, values + values_.size(), values_.begin());
-  // No retry with a larger workspace where MUMPS runs out of it (INFO(1) = -8, -9): that only
-  // happens with masses of delayed pivots, where a retry runs for minutes in one factorization
-  // (the generated 160 x 160 twisted grid); the caller treats the failure like a wrong inertia
-  // (more regularization, or the row-projected Hessian).
-  id_.job = 2;
-  dmumps_c(&id_);
-  if (id_.info[0] == -8 || id_.info[0] == -9) ++workspace_failures_;
+  // Where MUMPS runs out of workspace (INFO(1) = -8, -9) the workspace grows 4x and the
+  // factorization is retried, at most 3 times, below kMetisMinRows rows only (small meshes need
+  // it: quads/dos_helical-minimal.obj stops the Newton path after 5 iterations without it). On
+  // large matrices it runs out under masses of delayed pivots, where a retry runs for minutes in
+  // one factorization (the generated 160 x 160 twisted grid); there the caller treats the failure
+  // like a wrong inertia (more regularization, or the row-projected Hessian).
+  for (int attempt = 0;; ++attempt) {
+    id_.job = 2;
+    dmumps_c(&id_);
+    if (id_.info[0] != -8 && id_.info[0] != -9) break;
+    ++workspace_failures_;
+    if (n_ >= kMetisMinRows || attempt == 3) break;
+    id_.icntl[13] *= 4;
+  }
   return id_.info[0] >= 0;
 }
 

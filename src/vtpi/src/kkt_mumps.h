@@ -73,7 +73,7 @@ class MumpsLdlt {
   bool factorize(const double* values);
   int negative_pivots() const { return id_.infog[11]; }
   int null_pivots() const { return id_.infog[27]; }
-  /// Factorizations that ran out of MUMPS's workspace (ICNTL(14) = 100 %; not retried).
+  /// Factorizations that ran out of MUMPS's workspace (ICNTL(14) = 100 %, grown 4x and retried below 10000 rows).
   int workspace_failures() const { return workspace_failures_; }
   /// INFOG(13): pivots delayed by the threshold test in the last factorization.
   int delayed_pivots() const { return id_.infog[12]; }
