@@ -9,15 +9,19 @@ using vtpi::Entry;
 namespace {
 using V3 = std::array<double, 3>;
 V3 minus(const double* x, const V3& c) { return {x[0] - c[0], x[1] - c[1], x[2] - c[2]}; }
+V3 at(const double* x) { return {x[0], x[1], x[2]}; }
 V3 cross(const V3& u, const V3& v) {
   return {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
 }
 double dot(const V3& u, const V3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
+/// [Row::lower, inf) for rows that carry their own lower bound.
+template <class Row>
+void lower_bounds(const std::vector<Row>& rows, double* lower, double* upper) {
+  for (std::size_t r = 0; r < rows.size(); ++r) lower[r] = rows[r].lower, upper[r] = vtpi::Problem::inf;
+}
 }  // namespace
 
-void StarFaceConstraints::bounds(double* lower, double* upper) const {
-  for (std::size_t r = 0; r < rows_.size(); ++r) lower[r] = rows_[r].lower, upper[r] = vtpi::Problem::inf;
-}
+void StarFaceConstraints::bounds(double* lower, double* upper) const { lower_bounds(rows_, lower, upper); }
 
 void StarFaceConstraints::eval(const double* x, double* g) const {
   for (std::size_t r = 0; r < rows_.size(); ++r) {
@@ -67,15 +71,12 @@ void StarFaceConstraints::hessian_values(const double*, const double* lambda, do
 }
 
 // g = d . (a x b + b x c + c x a): three pairs, each bilinear like a star row with centre 0.
-void OrientedTriangleConstraints::bounds(double* lower, double* upper) const {
-  for (std::size_t r = 0; r < rows_.size(); ++r) lower[r] = rows_[r].lower, upper[r] = vtpi::Problem::inf;
-}
+void OrientedTriangleConstraints::bounds(double* lower, double* upper) const { lower_bounds(rows_, lower, upper); }
 
 void OrientedTriangleConstraints::eval(const double* x, double* g) const {
-  const V3 o{0, 0, 0};
   for (std::size_t r = 0; r < rows_.size(); ++r) {
     const Row& w = rows_[r];
-    const V3 a = minus(x + l_.point(w.a), o);
+    const V3 a = at(x + l_.point(w.a));
     g[r] = dot(w.direction, cross(minus(x + l_.point(w.b), a), minus(x + l_.point(w.c), a)));
   }
 }
@@ -88,9 +89,8 @@ void OrientedTriangleConstraints::jacobian_pattern(std::vector<Entry>& out) cons
 
 void OrientedTriangleConstraints::jacobian_values(const double* x, double* v) const {
   // dg/da = (b - c) x d, dg/db = (c - a) x d, dg/dc = (a - b) x d.
-  const V3 o{0, 0, 0};
   for (const Row& w : rows_) {
-    const V3 a = minus(x + l_.point(w.a), o), b = minus(x + l_.point(w.b), o), c = minus(x + l_.point(w.c), o);
+    const V3 a = at(x + l_.point(w.a)), b = at(x + l_.point(w.b)), c = at(x + l_.point(w.c));
     for (const V3& g : {cross(minus(b.data(), c), w.direction), cross(minus(c.data(), a), w.direction),
                         cross(minus(a.data(), b), w.direction)})
       for (int k = 0; k < 3; ++k) *v++ = g[k];
@@ -110,15 +110,17 @@ void OrientedTriangleConstraints::hessian_pattern(std::vector<Entry>& out) const
 }
 
 void OrientedTriangleConstraints::hessian_values(const double*, const double* lambda, double* v) const {
-  for (std::size_t r = 0; r < rows_.size(); ++r)
+  // d . (e_k x e_m) = +d_j for (k, m, j) a cyclic permutation of (0, 1, 2), -d_j otherwise.
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    const V3& d = rows_[r].direction;
     for (int pair = 0; pair < 3; ++pair)
       for (int k = 0; k < 3; ++k)
         for (int m = 0; m < 3; ++m) {
           if (k == m) continue;
-          V3 ek{0, 0, 0}, em{0, 0, 0};
-          ek[k] = 1, em[m] = 1;
-          *v++ = lambda[r] * dot(rows_[r].direction, cross(ek, em));
+          const int j = 3 - k - m;
+          *v++ = lambda[r] * ((m == (k + 1) % 3) ? d[j] : -d[j]);
         }
+  }
 }
 
 }  // namespace facet::planar::detail
