@@ -17,9 +17,10 @@ void SolverCli::add(CLI::App& sub, SolverCliSpec spec_) {
         ->capture_default_str()->check(CLI::IsMember({"auto", "newton", "sqp", "ipopt"}));
   if (spec.method)
     sub.add_option("--kkt", kkt,
-                   "Newton/SQP: factorization of the KKT systems not condensed. auto, mumps: MUMPS on "
-                   "the whole matrix; cholesky: the supernodal Cholesky of the primal Schur complement "
-                   "(CHOLMOD), for comparisons")
+                   "Newton/SQP: factorization of the KKT systems not condensed. cholesky: the "
+                   "supernodal Cholesky of the primal Schur complement (CHOLMOD); mumps: MUMPS's LDL^T "
+                   "of the whole matrix; auto: cholesky, then mumps from the first system it cannot "
+                   "solve to 1e-8 (rank-deficient constraints); the SQP path's reference solve: mumps")
         ->capture_default_str()->check(CLI::IsMember({"auto", "mumps", "cholesky"}));
   if (spec.trace) sub.add_flag("--trace", trace, "Print the solver's iterations on stderr");
   sub.add_option("--tol", solver.tolerance, spec.tol_help)->capture_default_str()->check(CLI::PositiveNumber);

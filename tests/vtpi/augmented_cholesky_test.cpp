@@ -107,3 +107,32 @@ TEST(AugmentedCholesky, RefusesRowsCoupledWithEachOther) {
   AugmentedCholesky chol;
   EXPECT_FALSE(chol.analyze(k.lower, k.n));
 }
+
+TEST(AugmentedCholesky, ItsResidualShowsASingularSystemItCannotSolve) {
+  // Row 1 a copy of row 0 with C = 0: the unperturbed matrix is singular. For a right-hand side
+  // outside its range the refinement cannot meet the system, and the residual says so (the
+  // Newton path then hands the solve to MUMPS); the full-rank matrix is met to rounding.
+  RandomKkt k = random_kkt(30, 10, 3.0, 0.0, 5);
+  const int n = k.n;
+  for (int col = 0; col < n; ++col) k.K(n + 1, col) = k.K(col, n + 1) = k.K(n, col);
+  std::vector<Eigen::Triplet<double>> t;
+  for (int col = 0; col < n + k.m; ++col)
+    for (int row = col; row < n + k.m; ++row)
+      if (k.K(row, col) != 0 || row == col) t.emplace_back(row, col, k.K(row, col));
+  k.lower.setFromTriplets(t.begin(), t.end());
+  k.lower.makeCompressed();
+  AugmentedCholesky chol;
+  ASSERT_TRUE(chol.analyze(k.lower, n));
+  ASSERT_TRUE(chol.factorize(k.lower.valuePtr()));
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(n + k.m);
+  b[n] = 1, b[n + 1] = -1;  // two copies of one row asked for different values
+  chol.solve(b);
+  EXPECT_GT(chol.last_relative_residual(), 1e-8);
+
+  const RandomKkt full = random_kkt(30, 10, 3.0, 0.0, 5);
+  AugmentedCholesky ok;
+  ASSERT_TRUE(ok.analyze(full.lower, n));
+  ASSERT_TRUE(ok.factorize(full.lower.valuePtr()));
+  ok.solve(b);
+  EXPECT_LT(ok.last_relative_residual(), 1e-12);
+}

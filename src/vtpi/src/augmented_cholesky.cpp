@@ -3,6 +3,8 @@
 // (symbolic analysis once), and the exact system met by iterative refinement.
 #include "facet/vtpi/detail/augmented_cholesky.h"
 
+#include <omp.h>
+
 #include <Eigen/CholmodSupport>
 #include <algorithm>
 #include <cmath>
@@ -19,6 +21,22 @@ constexpr double kRelativeShift = 1e-7;
 /// Refinement steps at most, and the relative residual at which it stops.
 constexpr int kMaxRefinements = 10;
 constexpr double kRefinementTolerance = 1e-15;
+
+/// CHOLMOD's supernodal factorization opens OpenMP regions with a compiled-in 4 threads
+/// (CHOLMOD_OMP_NUM_THREADS) around loops of a few hundred entries; on a 2-core machine their
+/// wake-ups cost more than the loops (fertility: 2.6 s of system time in futex calls for a
+/// 4.9 s solve). Inside this guard every OpenMP region of the calling thread runs serially
+/// (max-active-levels 0); the BLAS kernels keep their own threads.
+class SerialOpenMp {
+ public:
+  SerialOpenMp() : levels_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
+  ~SerialOpenMp() { omp_set_max_active_levels(levels_); }
+  SerialOpenMp(const SerialOpenMp&) = delete;
+  SerialOpenMp& operator=(const SerialOpenMp&) = delete;
+
+ private:
+  int levels_;
+};
 
 }  // namespace
 
@@ -84,6 +102,7 @@ bool AugmentedCholesky::analyze(const SpMat& K, int n) {
   for (int r = 0; r < m_; ++r)
     for (int a = row_begin_[r]; a < row_begin_[r + 1]; ++a)
       for (int b = row_begin_[r]; b <= a; ++b) pair_slot_.push_back(slot(j_col_[a], j_col_[b]));
+  SerialOpenMp serial;
   chol_->llt.analyzePattern(M_);
   shift_.assign(m_, 0.0);
   return chol_->llt.info() == Eigen::Success;
@@ -110,7 +129,10 @@ bool AugmentedCholesky::factorize(const double* K) {
       for (int b = row_begin_[r]; b <= a; ++b) M[pair_slot_[p++]] += ja * K[j_slot_[b]];
     }
   }
-  chol_->llt.factorize(M_);
+  {
+    SerialOpenMp serial;
+    chol_->llt.factorize(M_);
+  }
   positive_definite_ = chol_->llt.info() == Eigen::Success;
   return true;
 }
@@ -136,7 +158,10 @@ void AugmentedCholesky::solve_perturbed(const Eigen::VectorXd& b, Eigen::VectorX
     for (int e = row_begin_[r]; e < row_begin_[r + 1]; ++e) rhs[j_col_[e]] += values_[j_slot_[e]] * t;
   }
   z.resize(n_ + m_);
-  z.head(n_) = chol_->llt.solve(rhs);
+  {
+    SerialOpenMp serial;
+    z.head(n_) = chol_->llt.solve(rhs);
+  }
   for (int r = 0; r < m_; ++r) {
     double jx = 0;
     for (int e = row_begin_[r]; e < row_begin_[r + 1]; ++e) jx += values_[j_slot_[e]] * z[j_col_[e]];
@@ -160,11 +185,12 @@ Eigen::VectorXd AugmentedCholesky::solve(const Eigen::VectorXd& b) {
     const double nt = rt.lpNorm<Eigen::Infinity>();
     ++last_refinements_;
     if (!(nt < 0.5 * norm)) {
-      if (nt < norm) z = trial;
+      if (nt < norm) z = trial, norm = nt;
       break;
     }
     z = trial, r = rt, norm = nt;
   }
+  last_residual_ = norm / std::max(b.lpNorm<Eigen::Infinity>(), 1e-300);
   return z;
 }
 

@@ -166,9 +166,11 @@ bool Sqp::setup_kkt_solver(SolveResult& res) {
     return false;
   }
   if (kkt_solver_.kind != Kind::Condensed) {
-    // The Cholesky of the primal Schur complement on request (docs/vtpi.md measures it against
-    // MUMPS, the default), where the rows do not couple with each other.
-    const bool cholesky = o_.kkt_factorization == KktFactorization::Cholesky;
+    // The Cholesky of the primal Schur complement where the rows do not couple with each other
+    // (Auto on the points-only path: with MUMPS from the first system it cannot meet;
+    // docs/vtpi.md measures both). The SQP's whole-matrix reference solve stays MUMPS.
+    const bool cholesky = o_.kkt_factorization == KktFactorization::Cholesky ||
+                          (o_.kkt_factorization == KktFactorization::Auto && o_.method != SolverMethod::Sqp);
     if (cholesky && kkt_solver_.cholesky.analyze(kkt_.K, n_)) kkt_solver_.kind = Kind::Cholesky;
     else kkt_solver_.full.analyze(kkt_.K);
   }
@@ -377,7 +379,24 @@ bool Sqp::kkt_solve(const Eigen::VectorXd& rx, const Eigen::VectorXd& rc, Eigen:
   Eigen::VectorXd rhs(n_ + m_);
   for (int k = 0; k < n_; ++k) rhs[k] = rx[k];
   for (int r = 0; r < m_; ++r) rhs[n_ + r] = rc[r];
-  const Eigen::VectorXd sol = kkt_solver_.solve(rhs);
+  Eigen::VectorXd sol = kkt_solver_.solve(rhs);
+  if (kkt_solver_.kind == KktSolver::Kind::Cholesky) {
+    const double res = kkt_solver_.cholesky.last_relative_residual();
+    if (o_.print_level > 5)
+      std::fprintf(stderr, "  cholesky solve: %d refinements, residual %.1e\n", kkt_solver_.cholesky.last_refinements(), res);
+    if (!(res <= kCholeskyResidual) && o_.kkt_factorization == KktFactorization::Auto) {
+      // The unperturbed matrix is (nearly) singular here (J rank deficient and delta_c = 0),
+      // which the refinement cannot reach: MUMPS's LDL^T of the same values solves it, and
+      // factorizes the rest of this solve.
+      if (o_.print_level > 0)
+        std::fprintf(stderr, "newton: Cholesky solve residual %.1e, MUMPS from here\n", res);
+      kkt_solver_.kind = KktSolver::Kind::Mumps;
+      kkt_solver_.full.analyze(kkt_.K);
+      if (!kkt_solver_.full.factorize(kkt_.K.valuePtr())) return false;
+      ++factorizations_;
+      sol = kkt_solver_.solve(rhs);
+    }
+  }
   dx.resize(n_), y.resize(m_);
   for (int k = 0; k < n_; ++k) dx[k] = sol[k];
   for (int r = 0; r < m_; ++r) y[r] = sol[n_ + r];

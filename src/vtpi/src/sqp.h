@@ -47,6 +47,10 @@ constexpr int kRestorations = 5;
 /// Smaller steps in s tried before the homotopy hands over to the plain SQP.
 constexpr int kHomotopyRetries = 12;
 
+/// Relative residual above which a Cholesky solve (AugmentedCholesky) counts as not meeting the
+/// unperturbed system; the solve then continues with MUMPS.
+constexpr double kCholeskyResidual = 1e-8;
+
 /// The KKT solver of one solve: static condensation where the grouping applies (CondensedLdlt),
 /// else the primal Schur complement by a supernodal Cholesky (AugmentedCholesky) or MUMPS on the
 /// whole matrix (SolverOptions::kkt_factorization).

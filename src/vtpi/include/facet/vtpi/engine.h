@@ -130,10 +130,12 @@ struct SolverOptions {
   /// (CondensedLdlt, src/vtpi/src/condensed_kkt.h) where the structure allows; false: MUMPS on the whole KKT
   /// matrix (the same steps up to rounding, slower; for comparisons and tests).
   bool condense_kkt = true;
-  /// Newton/SQP: how a KKT system that is not condensed is factorized. Auto and Mumps: MUMPS on
-  /// the whole matrix; Cholesky: the supernodal Cholesky of the primal Schur complement
-  /// W + J^T D^-1 J (CHOLMOD; facet/vtpi/detail/augmented_cholesky.h), for comparisons
-  /// (docs/vtpi.md: no faster than MUMPS on planarization at 3k-22k faces).
+  /// Newton/SQP: how a KKT system that is not condensed is factorized. Cholesky: the supernodal
+  /// Cholesky of the primal Schur complement W + J^T D^-1 J (CHOLMOD;
+  /// facet/vtpi/detail/augmented_cholesky.h) where no two constraint rows couple; Mumps: MUMPS's
+  /// LDL^T of the whole matrix; Auto: Cholesky, and MUMPS for the rest of the solve from the
+  /// first system whose unperturbed residual the Cholesky's refinement cannot bring below
+  /// kCholeskyResidual (J rank deficient), or where rows couple.
   KktFactorization kkt_factorization = KktFactorization::Auto;
   /// Newton/SQP: stop ("stalled") when for `stall_window` iterations of the SQP phase no nearly
   /// feasible iterate (violation <= 1e-3) lowered the best energy by 0.1 % (0: never). Auto and

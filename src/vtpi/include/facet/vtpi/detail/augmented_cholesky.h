@@ -46,6 +46,10 @@ class AugmentedCholesky {
 
   /// Refinement steps of the last solve(), for the trace.
   int last_refinements() const { return last_refinements_; }
+  /// The last solve's residual |b - K x|_inf / |b|_inf: near rounding where the refinement
+  /// converged; large where the unperturbed K is singular (J rank deficient and delta_c = 0),
+  /// which the perturbed Cholesky cannot see.
+  double last_relative_residual() const { return last_residual_; }
 
  private:
   /// r = b - K x for the symmetric K given by its lower triangle values_.
@@ -68,6 +72,7 @@ class AugmentedCholesky {
   std::vector<double> shift_;         ///< D of the last factorization
   bool positive_definite_ = false;
   int last_refinements_ = 0;
+  double last_residual_ = 0;
 };
 
 }  // namespace facet::vtpi::detail
