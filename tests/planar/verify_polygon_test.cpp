@@ -84,3 +84,83 @@ TEST(DualizeVerifyPolygon, EdgeFoldingBackIsNotSimple) {
   // fold-back test (at corners 0 and 1, including the closing corner) can find it.
   EXPECT_FALSE(simple({{0, 0}, {2, 0}, {1, 0}}));
 }
+
+namespace {
+
+/// Corners mapped by a fixed invertible affine map with small dyadic coefficients (exact for
+/// the small dyadic coordinates below), so that coplanar stays coplanar and no face is
+/// axis-aligned.
+std::vector<Vec3> placed(const std::vector<Vec3>& xyz) {
+  std::vector<Vec3> p;
+  for (const Vec3& q : xyz)
+    p.emplace_back(q.x() + q.z() + 3, q.y() + 0.5 * q.z() - 2, q.x() + 2 * q.y() - q.z() + 1);
+  return p;
+}
+
+/// Face pairs of the quad 0-1-2-3 = [0, 2]^2 x {0} (corners 0..3) and the faces `more` over
+/// the corners 0..3 followed by `extra`.
+std::vector<std::array<int, 2>> pairs_with_square(const std::vector<Vec3>& extra,
+                                                  const std::vector<std::vector<int>>& more) {
+  std::vector<Vec3> xyz = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}};
+  xyz.insert(xyz.end(), extra.begin(), extra.end());
+  std::vector<std::vector<int>> faces = {{0, 1, 2, 3}};
+  faces.insert(faces.end(), more.begin(), more.end());
+  return planar::intersecting_face_pairs(placed(xyz), faces);
+}
+
+using Pairs = std::vector<std::array<int, 2>>;
+
+}  // namespace
+
+TEST(DualizeVerifyFacePairs, CrossingQuadsIntersect) {
+  // The quad in the plane y = 1 from x = 1 to 3 crosses the square along x in [1, 2].
+  EXPECT_EQ(pairs_with_square({{1, 1, -1}, {3, 1, -1}, {3, 1, 1}, {1, 1, 1}}, {{4, 5, 6, 7}}),
+            (Pairs{{0, 1}}));
+  // Moved past the square (x from 2.5): apart.
+  EXPECT_TRUE(pairs_with_square({{2.5, 1, -1}, {3, 1, -1}, {3, 1, 1}, {2.5, 1, 1}}, {{4, 5, 6, 7}}).empty());
+}
+
+TEST(DualizeVerifyFacePairs, PiercingTriangleIntersects) {
+  // A triangle whose corner pokes through the square's interior; none of the square's edges
+  // meets it.
+  EXPECT_EQ(pairs_with_square({{1, 1, 0.5}, {0.5, 1, -1}, {1.5, 1, -1}}, {{4, 5, 6}}), (Pairs{{0, 1}}));
+  // The same triangle below the square: apart.
+  EXPECT_TRUE(pairs_with_square({{1, 1, -0.5}, {0.5, 1, -1}, {1.5, 1, -1}}, {{4, 5, 6}}).empty());
+}
+
+TEST(DualizeVerifyFacePairs, SharedEdgeFoldedIsFine) {
+  // Sharing the edge 1-2, folded up (and folded back over the square at an acute angle).
+  EXPECT_TRUE(pairs_with_square({{3, 2, 1}, {3, 0, 1}}, {{1, 5, 4, 2}}).empty());
+  EXPECT_TRUE(pairs_with_square({{1, 2, 1}, {1, 0, 1}}, {{1, 2, 4, 5}}).empty());
+  // Continued in the square's plane on the other side of the edge.
+  EXPECT_TRUE(pairs_with_square({{3, 2, 0}, {3, 0, 0}}, {{1, 5, 4, 2}}).empty());
+}
+
+TEST(DualizeVerifyFacePairs, SharedEdgeOverlappingIntersects) {
+  // Folded flat onto the square: overlapping beyond the shared edge 1-2.
+  EXPECT_EQ(pairs_with_square({{1, 2, 0}, {1, 0, 0}}, {{1, 2, 4, 5}}), (Pairs{{0, 1}}));
+}
+
+TEST(DualizeVerifyFacePairs, SharedCornerTouchingOnlyThereIsFine) {
+  // Sharing corner 2 = (2, 2, 0), in the square's plane and out of it.
+  EXPECT_TRUE(pairs_with_square({{3, 2, 0}, {3, 3, 0}, {2, 3, 0}}, {{2, 4, 5, 6}}).empty());
+  EXPECT_TRUE(pairs_with_square({{3, 2, 1}, {2, 3, 1}}, {{2, 4, 5}}).empty());
+  // Sharing the corner and reaching into the square (in its plane; through it): intersecting.
+  EXPECT_EQ(pairs_with_square({{1, 1.5, 0}, {1.5, 1, 0}}, {{2, 4, 5}}), (Pairs{{0, 1}}));
+  EXPECT_EQ(pairs_with_square({{1, 1, -1}, {1, 1, 1}}, {{2, 4, 5}}), (Pairs{{0, 1}}));
+  // Touching the square's corner 2 with a corner of its own (another index): intersecting.
+  EXPECT_EQ(pairs_with_square({{2, 2, 0}, {3, 2, 0}, {2, 3, 0}}, {{4, 5, 6}}), (Pairs{{0, 1}}));
+}
+
+TEST(DualizeVerifyFacePairs, NonConvexFaceIsNotCoveredByAFan) {
+  // An L (corners 4..9) around the square's corner 2 leaves a notch; a triangle in the notch,
+  // in the L's plane, touches nothing. A fan from the L's first corner would cover the notch.
+  const std::vector<Vec3> xyz = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0},   // unused square
+                                 {0, 0, 5}, {4, 0, 5}, {4, 1, 5}, {1, 1, 5}, {1, 4, 5}, {0, 4, 5},
+                                 {2, 2, 5}, {3, 2, 5}, {2, 3, 5}};
+  EXPECT_TRUE(planar::intersecting_face_pairs(placed(xyz), {{4, 5, 6, 7, 8, 9}, {10, 11, 12}}).empty());
+  // Moved so that it overlaps the L's arm: intersecting.
+  const std::vector<Vec3> xyz2 = {{0, 0, 5}, {4, 0, 5}, {4, 1, 5}, {1, 1, 5}, {1, 4, 5}, {0, 4, 5},
+                                  {2, 0.5, 5}, {3, 2, 5}, {2, 3, 5}};
+  EXPECT_EQ(planar::intersecting_face_pairs(placed(xyz2), {{0, 1, 2, 3, 4, 5}, {6, 7, 8}}), (Pairs{{0, 1}}));
+}

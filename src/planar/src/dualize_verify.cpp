@@ -1,12 +1,10 @@
 // Fabrication conditions of a planar dual mesh (issue #18, item 2; Section 3.4 names
 // non-self-intersecting duals an open problem): computed from the coordinates alone with core's
-// planarity measure, the independent simple-polygon test (verify_polygon.h; not the
-// triangulation the repair uses) and CGAL's exact self-intersection test for face pairs, nothing
-// of the VTPI solve.
+// planarity measure and the independent simple-polygon and face-pair tests (verify_polygon.h;
+// not the triangulation and pair test of core that the repair uses), nothing of the VTPI solve.
 #include <vector>
 
 #include "facet/core/metrics.h"
-#include "facet/core/self_intersections.h"
 #include "facet/planar/dualize.h"
 #include "facet/planar/verify_polygon.h"
 
@@ -22,15 +20,15 @@ FabricationReport verify_dual(const PolyMesh& dual, double planarity_tolerance) 
   std::vector<Vec3> pts;
   for (auto v : dual.vertices()) pts.push_back(to_eigen(dual.point(v)));
   std::vector<long> non_simple;
+  std::vector<std::vector<int>> faces;
   for (auto f : dual.faces()) {
-    std::vector<int> cycle;
+    std::vector<int>& cycle = faces.emplace_back();
     for (auto v : dual.fv_range(f)) cycle.push_back(v.idx());
     if (!simple_polygon(pts, cycle)) non_simple.push_back(f.idx());
   }
   r.add("simple_faces", "every face a simple polygon in its plane (no bow-ties)", "face", non_simple);
-  const SelfIntersectionElements e = find_self_intersections(dual);
   std::vector<long> pairs;
-  for (const auto& [a, b] : e.face_pairs) pairs.push_back(a), pairs.push_back(b);
+  for (const auto& [a, b] : intersecting_face_pairs(pts, faces)) pairs.push_back(a), pairs.push_back(b);
   r.add("no_self_intersections", "no two faces intersect except along shared edges/vertices",
         "face_pair", pairs, 2);
   return r;

@@ -10,7 +10,6 @@
 #include "facet/core/errors.h"
 #include "facet/core/geometry.h"
 #include "facet/core/metrics.h"
-#include "facet/core/self_intersections.h"
 #include "facet/planar/verify_polygon.h"
 #include "facet/spaceframe/spaceframe.h"
 #include "facet/spaceframe/verify_layers.h"
@@ -127,28 +126,15 @@ FabricationReport verify_space_frame(const PolyMesh& primal, const PolygonSoup& 
       while (c.size() > 1 && c.front() == c.back()) c.pop_back();
       welded.faces.push_back(c);
     }
-    // Simple faces: the independent test (verify_polygon.h), not the triangulation the
-    // separation rounds and the pair test use. A face collapsed to fewer than 3 distinct nodes
-    // is no polygon: not simple, and left out of the mesh for the pair test.
+    // Simple faces and face pairs: the independent tests (verify_polygon.h), not the
+    // triangulation and pair test the separation rounds use. A face collapsed to fewer than 3
+    // distinct nodes is no polygon: not simple, and left out of the pair test.
     std::vector<long> non_simple;
-    std::vector<int> kept_face;
-    PolygonSoup polygons{welded.points, {}};
-    for (std::size_t f = 0; f < welded.faces.size(); ++f) {
+    for (std::size_t f = 0; f < welded.faces.size(); ++f)
       if (!planar::simple_polygon(welded.points, welded.faces[f]))
         non_simple.push_back(static_cast<long>(f));
-      if (welded.faces[f].size() < 3) continue;
-      kept_face.push_back(static_cast<int>(f));
-      polygons.faces.push_back(welded.faces[f]);
-    }
-    // Face pairs: CGAL's exact self-intersection test on the welded layer; a layer that is not
-    // a manifold polygon mesh once welded is not pair-tested (its faces are named above or by
-    // the other conditions).
-    std::vector<std::array<int, 2>> face_pairs;
-    try {
-      for (const auto& pr : find_self_intersections(build_polymesh(polygons, "dual layer")).face_pairs)
-        face_pairs.push_back({kept_face[pr[0]], kept_face[pr[1]]});
-    } catch (const InputError&) {
-    }
+    const std::vector<std::array<int, 2>> face_pairs =
+        planar::intersecting_face_pairs(welded.points, welded.faces);
     r.add("simple_dual_faces", "every dual face a simple polygon in its plane (no bow-ties)", "face",
           non_simple);
     std::vector<long> pairs;

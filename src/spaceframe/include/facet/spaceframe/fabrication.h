@@ -61,7 +61,7 @@ struct FabricationLimits {
 
 /// The fabrication conditions of a space frame, recomputed from its coordinates with code that
 /// the algorithm does not use (core's planarity measure, planar::simple_polygon() for simple
-/// faces and core's exact self-intersection test for face pairs of the dual layer,
+/// faces and planar::intersecting_face_pairs() for face pairs of the welded dual layer,
 /// verify_layer_clearance() for the layers and struts): "planar_dual_faces" (face),
 /// "simple_dual_faces" (face), "no_dual_self_intersections" (face_pair), "layers_apart" (dual
 /// face / primal triangle pairs), "struts_clear" (strut), "distinct_nodes" (node_pair, dual node
