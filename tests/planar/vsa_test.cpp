@@ -94,10 +94,9 @@ TEST(Vsa, AnnularClustersAreSplitIntoDisks) {
 }
 
 // Clusters of higher genus and several boundary cycles (double torus, few proxies) are split
-// into disk regions and solved to planar panels. Pins a limitation: at such coarse partitions
-// of a strongly curved shape the repair rounds leave panels that are not simple (the panel
-// check names them, and `facet vsa` exits 1); an improvement updates this test knowingly.
-TEST(Vsa, CoarseDoubleTorusLeavesNonSimplePanels) {
+// into disk regions and solved to planar panels; the repair rounds (20, with the margin test)
+// leave no panel that is not simple (with 6 rounds and the exact test alone some were left).
+TEST(Vsa, CoarseDoubleTorusEndsWithSimplePlanarPanels) {
   VsaOptions o;
   o.proxies = 6;
   const VsaResult r = vsa_planar(generate::double_torus(3, 2), o, Progress::none());
@@ -109,7 +108,7 @@ TEST(Vsa, CoarseDoubleTorusLeavesNonSimplePanels) {
   const FabricationReport fab = check_panels(r.mesh, {1e-8, false, false});
   const auto* simple = condition(fab, "simple_panels");
   ASSERT_NE(simple, nullptr);
-  EXPECT_GT(simple->count, 0);
+  EXPECT_EQ(simple->count, 0) << fab.summary();
   EXPECT_EQ(condition(fab, "planar_panels")->count, 0);
 }
 
@@ -129,6 +128,22 @@ TEST(Vsa, RepairMergesCollapsedCornersAndGuardsRegions) {
   o.repair_rounds = 0;  // without the repair, the same partition leaves non-simple panels
   const VsaResult plain = vsa_planar(generate::torus(), o, Progress::none());
   EXPECT_GT(condition(check_panels(plain.mesh, {1e-8, false, false}), "simple_panels")->count, 0);
+}
+
+// The repair runs until no panel is non-simple by a margin stricter than the fabrication
+// check's, up to 20 rounds: the generated genus-2 double torus at 16 proxies needs more than the
+// 6 rounds that were the default (and leaves a non-simple panel with them).
+TEST(Vsa, RepairRoundsEndWithSimplePanelsOnDoubleTorus) {
+  VsaOptions o;
+  o.proxies = 16;
+  const VsaResult r = vsa_planar(generate::double_torus(), o, Progress::none());
+  ASSERT_TRUE(r.success) << r.status;
+  EXPECT_GT(r.solves, 7);
+  const FabricationReport fab = check_panels(r.mesh, {1e-8, false, false});
+  EXPECT_TRUE(fab.buildable()) << fab.summary();
+  o.repair_rounds = 6;
+  const VsaResult six = vsa_planar(generate::double_torus(), o, Progress::none());
+  EXPECT_GT(condition(check_panels(six.mesh, {1e-8, false, false}), "simple_panels")->count, 0);
 }
 
 // The independent panel check on panels built to violate each condition.

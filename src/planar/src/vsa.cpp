@@ -61,6 +61,9 @@ void region_planes(const PolyMesh& m, const std::vector<Vec3>& pts, const detail
   }
 }
 
+/// The repair's margin (simple_with_margin): a thousand times the fabrication check's.
+constexpr double kSimpleMargin = 1e-6;
+
 struct PanelSolve {
   Layout layout;
   SolveResult solve;
@@ -442,8 +445,11 @@ VsaResult vsa_planar(const PolyMesh& mesh, const VsaOptions& o, Progress& progre
     if (!ps.solve.success) break;
     std::vector<int> bad;  // regions whose solved panel is not simple in its plane
     for (int r = 0; r < nr; ++r)
-      if (!detail::simple_in_plane(corners(poly.polygons[r], solved), vec(ps.solve.x.data() + ps.layout.normal(r))))
+      if (!detail::simple_with_margin(corners(poly.polygons[r], solved), vec(ps.solve.x.data() + ps.layout.normal(r)),
+                                      kSimpleMargin))
         bad.push_back(r);
+    progress("repair", -1, "round " + std::to_string(round) + ": " + std::to_string(nr) + " regions, " +
+                               std::to_string(bad.size()) + " panels not simple");
     if (best.bad < 0 || static_cast<int>(bad.size()) < best.bad)
       best = {static_cast<int>(bad.size()), round, res.guarded_regions, merges, regions, poly, ps};
     if (bad.empty() || round >= o.repair_rounds) break;

@@ -32,6 +32,52 @@ bool simple_in_plane(const std::vector<Vec3>& pts, const Vec3& normal) {
   return pts.size() >= 3 && poly.is_simple();
 }
 
+namespace {
+
+double segment_distance_2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                          const Eigen::Vector2d& d) {
+  auto point_segment = [](const Eigen::Vector2d& p, const Eigen::Vector2d& s, const Eigen::Vector2d& t) {
+    const Eigen::Vector2d e = t - s;
+    const double l2 = e.squaredNorm();
+    const double x = l2 > 0 ? std::clamp((p - s).dot(e) / l2, 0.0, 1.0) : 0.0;
+    return (s + x * e - p).norm();
+  };
+  auto side = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r) {
+    const double o = (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
+    return (o > 0) - (o < 0);
+  };
+  if (side(a, b, c) * side(a, b, d) < 0 && side(c, d, a) * side(c, d, b) < 0) return 0;
+  return std::min({point_segment(a, c, d), point_segment(b, c, d), point_segment(c, a, b),
+                   point_segment(d, a, b)});
+}
+
+}  // namespace
+
+bool simple_with_margin(const std::vector<Vec3>& pts, const Vec3& normal, double margin) {
+  if (!simple_in_plane(pts, normal)) return false;
+  const Vec3 n = normal.normalized();
+  const Vec3 u = n.unitOrthogonal(), w = n.cross(u);
+  const std::size_t k = pts.size();
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& p : pts) c += p;
+  c /= static_cast<double>(k);
+  double size = 0;
+  std::vector<Eigen::Vector2d> q;
+  for (const Vec3& p : pts) {
+    q.emplace_back((p - c).dot(u), (p - c).dot(w));
+    size = std::max(size, q.back().norm());
+  }
+  const double eps = margin * size;
+  for (std::size_t i = 0; i < k; ++i) {
+    if (!((q[(i + 1) % k] - q[i]).norm() > eps)) return false;
+    for (std::size_t j = i + 2; j < k; ++j) {
+      if (i == 0 && j == k - 1) continue;  // adjacent through the first corner
+      if (!(segment_distance_2(q[i], q[(i + 1) % k], q[j], q[(j + 1) % k]) > eps)) return false;
+    }
+  }
+  return true;
+}
+
 std::vector<std::vector<int>> convex_pieces(const std::vector<Vec3>& pts, const Vec3& normal) {
   const Vec3 n = normal.normalized();
   const Vec3 u = n.unitOrthogonal(), w = n.cross(u);

@@ -28,5 +28,10 @@ std::vector<std::vector<int>> convex_pieces(const std::vector<Vec3>& pts, const 
 /// The polygon `pts`, projected along `normal`, is simple (CGAL, exact predicates) and has no
 /// repeated corner.
 bool simple_in_plane(const std::vector<Vec3>& pts, const Vec3& normal);
+/// simple_in_plane() with a margin: in addition every edge longer than, and every two
+/// non-adjacent edges farther apart than, `margin` x the polygon's largest corner distance to
+/// its centroid (projected). The repair's test, stricter than the fabrication check's 1e-9
+/// (panel_check.h), so that a panel it accepts passes that check.
+bool simple_with_margin(const std::vector<Vec3>& pts, const Vec3& normal, double margin);
 
 }  // namespace facet::planar::detail

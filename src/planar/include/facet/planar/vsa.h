@@ -41,7 +41,7 @@ struct VsaOptions {
   double planarity_tolerance = 1e-9;
   /// Panels not simple in their plane after a solve: their regions are split in two and the
   /// problem solved again, at most this many times (0: off).
-  int repair_rounds = 6;
+  int repair_rounds = 20;
   /// The repair's first remedy (ours): the triangles of a non-simple panel's region and its
   /// neighbours' (triangulated at the start) keep their orientation along the start normal, with
   /// at least this fraction of their start area; a region still not simple is then split.
