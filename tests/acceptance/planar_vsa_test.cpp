@@ -47,6 +47,10 @@ TEST(AcceptanceVsa, GdlStationConvex) { check_vsa("arch", "gdl_Station.ply", 60,
 TEST(AcceptanceVsa, SpotClosed20) { check_vsa("closed", "spot.obj", 20, "", 0.25); }
 TEST(AcceptanceVsa, BunnyClosed20) { check_vsa("closed", "bunny.obj", 20, "", 0.3); }
 TEST(AcceptanceVsa, BunnyClosed60) { check_vsa("closed", "bunny.obj", 60, "", 0.1); }
+// Defect-free only since the repair counts panels non-simple by a margin and runs 20 rounds.
+TEST(AcceptanceVsa, SpotClosed60) { check_vsa("closed", "spot.obj", 60, "", 0.1); }
+TEST(AcceptanceVsa, SpotClosed200) { check_vsa("closed", "spot.obj", 200, "", 0.1); }
+TEST(AcceptanceVsa, BunnyClosed200) { check_vsa("closed", "bunny.obj", 200, "", 0.05); }
 
 // Pins a limitation (issue 18): on the closed 10k-triangle elk with 60 proxies the solve
 // succeeds, but some panels stay non-simple after the repair rounds; `facet vsa` exits 1 naming
