@@ -81,6 +81,7 @@ int run_vsa(VsaCli& c, json& report) {
                        {"subdivision_ratio", o.subdivision_ratio}, {"seed", o.seed},
                        {"w_pos", o.weights.pos}, {"w_norm", o.weights.norm},
                        {"planarity_tolerance", o.planarity_tolerance}, {"repair_rounds", o.repair_rounds},
+                       {"repair_patience", o.repair_patience},
                        {"repair_margin", o.repair_margin}, {"repair_collapse", o.repair_collapse},
                        {"repair_max_iterations", o.repair_max_iterations}, {"convex", o.convex},
                        {"check_planarity", c.check_planarity},
@@ -170,6 +171,9 @@ void register_vsa(CLI::App& app) {
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--repair-rounds", c->o.repair_rounds,
                   "Re-solves after guarding or splitting the regions of panels that are not simple (0: off)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--repair-patience", c->o.repair_patience,
+                  "Repair: stop when the fewest non-simple panels has not fallen for this many rounds (0: off)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_option("--repair-margin", c->o.repair_margin,
                   "Repair: a guarded region's start triangles keep this fraction of their area along its normal "

@@ -146,6 +146,29 @@ TEST(Vsa, RepairRoundsEndWithSimplePanelsOnDoubleTorus) {
   EXPECT_GT(condition(check_panels(six.mesh, {1e-8, false, false}), "simple_panels")->count, 0);
 }
 
+// The repair's patience rule: stop once the fewest non-simple panels of any round has not
+// fallen for `patience` rounds (0: never). On the double torus at 16 proxies the count does not
+// fall every round, so patience 1 ends the repair with fewer solves than without the rule.
+TEST(Vsa, RepairPatienceStopsWhenTheFewestNonSimpleStalls) {
+  EXPECT_FALSE(repair_stalled(5, 5, 3));
+  EXPECT_FALSE(repair_stalled(7, 5, 3));
+  EXPECT_TRUE(repair_stalled(8, 5, 3));
+  EXPECT_TRUE(repair_stalled(9, 5, 3));
+  EXPECT_FALSE(repair_stalled(100, 0, 0));
+  VsaOptions o;
+  o.proxies = 16;
+  o.repair_patience = 0;
+  const VsaResult off = vsa_planar(generate::double_torus(), o, Progress::none());
+  ASSERT_TRUE(off.success) << off.status;
+  o.repair_patience = 1;
+  const VsaResult one = vsa_planar(generate::double_torus(), o, Progress::none());
+  ASSERT_TRUE(one.success) << one.status;
+  EXPECT_LT(one.solves, off.solves);
+  EXPECT_GE(one.solves, 2);
+  o.repair_patience = -1;
+  EXPECT_THROW(vsa_planar(generate::double_torus(), o, Progress::none()), InputError);
+}
+
 // The independent panel check on panels built to violate each condition.
 TEST(PanelCheck, NamesTheFailingPanels) {
   // Face 0: a unit square (fine). Face 1: an L-shaped hexagon (simple, not convex). Face 2: a

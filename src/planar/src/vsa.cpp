@@ -35,6 +35,7 @@ void validate(const PolyMesh& mesh, const VsaOptions& o) {
   if (!(o.weights.pos > 0) || !(o.weights.norm >= 0))
     throw InputError("vsa: weights must be >= 0 (position > 0)");
   if (o.repair_rounds < 0) throw InputError("vsa: --repair-rounds must be >= 0");
+  if (o.repair_patience < 0) throw InputError("vsa: --repair-patience must be >= 0");
   if (o.repair_max_iterations < 1) throw InputError("vsa: --repair-max-iter must be >= 1");
   if (!(o.repair_collapse >= 0) || o.repair_collapse >= 1) throw InputError("vsa: --repair-collapse must be in [0, 1)");
 }
@@ -377,6 +378,10 @@ void repair_step(const PolyMesh& unit, const detail::RegionPolygons& poly, const
 
 }  // namespace
 
+bool repair_stalled(int round, int best_round, int patience) {
+  return patience > 0 && round - best_round >= patience;
+}
+
 VsaResult vsa_planar(const PolyMesh& mesh, const VsaOptions& o, Progress& progress) {
   validate(mesh, o);
   VsaResult res;
@@ -453,6 +458,10 @@ VsaResult vsa_planar(const PolyMesh& mesh, const VsaOptions& o, Progress& progre
     if (best.bad < 0 || static_cast<int>(bad.size()) < best.bad)
       best = {static_cast<int>(bad.size()), round, res.guarded_regions, merges, regions, poly, ps};
     if (bad.empty() || round >= o.repair_rounds) break;
+    if (repair_stalled(round, best.round, o.repair_patience)) {
+      progress("repair", -1, "no fewer non-simple panels since round " + std::to_string(best.round) + ": stopped");
+      break;
+    }
     repair_step(unit, poly, solved, bad, unguardable, guarding, o, regions, merged, guarded, last_guarded, res, progress);
   }
   if (best.bad >= 0 && best.round != last_round) {  // the best round's panels

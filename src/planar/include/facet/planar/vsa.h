@@ -42,6 +42,9 @@ struct VsaOptions {
   /// Panels not simple in their plane after a solve: their regions are split in two and the
   /// problem solved again, at most this many times (0: off).
   int repair_rounds = 20;
+  /// The repair also stops when the fewest non-simple panels of any round (the best round so
+  /// far) has not fallen for this many rounds (see repair_stalled); 0: off.
+  int repair_patience = 12;
   /// The repair's first remedy (ours): the triangles of a non-simple panel's region and its
   /// neighbours' (triangulated at the start) keep their orientation along the start normal, with
   /// at least this fraction of their start area; a region still not simple is then split.
@@ -58,6 +61,10 @@ struct VsaOptions {
   bool convex = false;
   vtpi::SolverOptions solver;
 };
+
+/// The repair's patience rule (ours): true when `patience` > 0 and `round` is at least `patience`
+/// rounds after `best_round`, the last round that lowered the fewest non-simple panels.
+bool repair_stalled(int round, int best_round, int patience);
 
 struct VsaResult {
   bool success = false;
