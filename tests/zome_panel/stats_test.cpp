@@ -59,5 +59,24 @@ TEST(PanelStats, HoleIsNotCovered) {
   EXPECT_NEAR(panel_stats(squares(full, 0.25), flat()).covered_area_fraction, 0.5625 / 4, 1e-12);
 }
 
+TEST(PanelStats, FarSheetUnderAPanelIsNotCovered) {
+  // S = the flat square and a copy 1 below it (area 8). The square of side 0.5 at z = 0.05 is
+  // the closest part of Z for both sheets' faces under it, but the lower sheet lies 1.05 away,
+  // beyond 0.5 b2 = 0.5 phi^2 x 0.5 = 0.65: only the upper footprint (0.25) is covered.
+  PolygonSoup soup;
+  const PolyMesh& top = flat();
+  for (int layer = 0; layer < 2; ++layer) {
+    const int base = int(soup.points.size());
+    for (auto v : top.vertices()) soup.points.push_back(to_eigen(top.point(v)) - Vec3(0, 0, layer));
+    for (auto f : top.faces()) {
+      std::vector<int> ids;
+      for (auto v : top.fv_range(f)) ids.push_back(base + v.idx());
+      soup.faces.push_back(ids);
+    }
+  }
+  const PolyMesh two = build_polymesh(soup, "two sheets");
+  EXPECT_NEAR(panel_stats(squares({{0, 0}}, 0.5), two).covered_area_fraction, 0.25 / 8, 1e-12);
+}
+
 }  // namespace
 }  // namespace facet::zome_panel

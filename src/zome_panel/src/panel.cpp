@@ -170,7 +170,9 @@ PanelStats panel_stats(const zome::ZomeModel& m, const PolyMesh& input) {
   st.rms_distance = std::sqrt(sum / count) / diag;
   st.max_distance = mx / diag;
   // Coverage: a face of S is covered when the closest point of Z to its centroid is not on the
-  // boundary of Z (it lies in a panel or on an interior strut or node of Z: S runs under Z).
+  // boundary of Z (it lies in a panel or on an interior strut or node of Z: S runs under Z) and
+  // lies within half the longest strut (0.5 b2) of it: parts of S far from Z (another sheet of
+  // a strongly curved S under a partial Z, the back of a finger) are not under Z.
   PolyMesh zmesh;
   try {
     zmesh = build_polymesh(zsoup, "zome mesh");
@@ -188,13 +190,15 @@ PanelStats panel_stats(const zome::ZomeModel& m, const PolyMesh& input) {
     }
     return false;
   };
+  const double max_gap = 0.5 * zome::kPhi * zome::kPhi * m.transform.scale;  // 0.5 b2, world
   double covered = 0, total = 0;
   for (auto f : surface.faces()) {
     const auto c = face_corners(surface, f);
     const Vec3 g = (c[0] + c[1] + c[2]) / 3.0;
     const double area = 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).norm();
     total += area;
-    if (!on_boundary(to_z.project(g))) covered += area;
+    const SurfaceProjector::Hit hit = to_z.project(g);
+    if (hit.distance <= max_gap && !on_boundary(hit)) covered += area;
   }
   st.covered_area_fraction = total > 0 ? covered / total : 0;
   return st;

@@ -74,7 +74,9 @@ struct PanelStats {
   int struts = 0, nodes = 0;
   int panel_types_used = 0;
   double rms_distance = 0, max_distance = 0;  ///< panel samples to S, relative to bbox diagonal
-  double covered_area_fraction = 0;           ///< area of S under Z (normal projection) / area
+  /// Area of S under Z / area of S: the faces of S whose centroid's closest point on Z is off
+  /// the boundary of Z (in a panel, or on an interior strut or node) and within 0.5 b2.
+  double covered_area_fraction = 0;
 };
 
 struct PanelResult {
