@@ -123,6 +123,11 @@ void register_zome_panel(CLI::App& app) {
                  "Deadlock repair: the radius stops growing after this many repairs in a place (default 4: never)");
   sp->add_option("--repair-band", o->panel.repair_band,
                  "Deadlock repair: > 0 keeps the panels more than k x this panel depths behind the segment (default 0: none)");
+  sp->add_option("--repair-shuffle", o->panel.repair_shuffle,
+                 "Deadlock repair: the re-fill near the failed place is queued by G + u x this panel depths, u random (default 0: G)");
+  sp->add_option("--repair-lead", o->panel.repair_lead,
+                 "Deadlock repair: the re-fill near the failed place starts there, queued up to this many panel depths earlier (default 0)");
+  sp->add_option("--seed", o->panel.seed, "Seed of --repair-shuffle (default 1; the same seed gives the same result)");
   sp->add_option("--time-limit", o->panel.time_limit, "Seconds; then the partial paneling is written (default 0: none)");
   sp->add_flag("--no-check", o->skip_check, "Skip the independent exact check of the result");
   add_common_options(*sp, o->common);

@@ -68,6 +68,8 @@ void validate(const PanelOptions& o) {
   if (!(o.repair_radius > 0)) throw InputError("zome panel: --repair-radius must be > 0");
   if (o.repair_radius_steps < 1) throw InputError("zome panel: --repair-radius-steps must be >= 1");
   if (!(o.repair_band >= 0)) throw InputError("zome panel: --repair-band must be >= 0");
+  if (!(o.repair_shuffle >= 0)) throw InputError("zome panel: --repair-shuffle must be >= 0");
+  if (!(o.repair_lead >= 0)) throw InputError("zome panel: --repair-lead must be >= 0");
   if (o.mode == Mode::Symmetry && (o.plane_type < 1 || o.plane_type > 3))
     throw InputError("zome panel: --plane-type must be 1, 2 or 3");
 }
@@ -175,19 +177,53 @@ SegmentChoice choose_segment(const Grower& g, std::size_t i, const std::vector<c
 
 namespace {
 
+std::uint64_t mix64(std::uint64_t x) {  // splitmix64's finalizer
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+double squared_distance(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
+}
+
+}  // namespace
+
+int RepairPlaces::count(const std::array<double, 3>& p) {
+  const double cell = 2 * zome::kPhi * zome::kPhi;
+  return ++counts_[{long(std::floor(p[0] / cell)), long(std::floor(p[1] / cell)), long(std::floor(p[2] / cell))}];
+}
+
+void RepairPlaces::refill(const std::array<double, 3>& p, double radius, double span, std::uint64_t salt) {
+  if (shuffle_ > 0 || lead_ > 0) zones_.push_back({p, radius, span, salt});
+}
+
+double RepairPlaces::priority(int id, const std::array<double, 3>& q, double G) const {
+  double key = G;
+  for (const Zone& z : zones_) {
+    const double d2 = squared_distance(q, z.centre);
+    if (d2 > z.radius * z.radius) continue;
+    key -= lead_ * z.span * (1 - std::sqrt(d2) / z.radius);
+    if (shuffle_ == 0) continue;
+    const std::uint64_t h = mix64(mix64(mix64(seed_) ^ z.salt) ^ std::uint64_t(std::uint32_t(id)));
+    key += shuffle_ * z.span * double(h >> 11) * 0x1.0p-53;
+  }
+  return key;
+}
+
+namespace {
+
 /// Deadlock repair (Section 10.2) of the non-fillable segment c around front node v: forbids
 /// the panels at the segment, deletes those within k x b2 of its nodes (k-th failure in this
 /// place) and returns true; or, after `max_repairs_per_place`, gives the segment's inner nodes
 /// up (a hole, counted in open_places) and returns false.
 bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, int v,
-                     std::map<std::array<long, 3>, int>& failures, std::vector<char>& stuck,
-                     GrowOutcome& out, std::string& note) {
+                     RepairPlaces& places, std::vector<char>& stuck, GrowOutcome& out, std::string& note) {
   const double longest = zome::kPhi * zome::kPhi;  // b2, the longest strut (Zome units)
   const auto& f = g.front();
   const auto p = g.position(v).to_double();
-  const std::array<long, 3> cell{long(std::floor(p[0] / (2 * longest))), long(std::floor(p[1] / (2 * longest))),
-                                 long(std::floor(p[2] / (2 * longest)))};
-  const int k = ++failures[cell];
+  const int k = places.count(p);
   std::vector<int> around;
   for (int j = 0; j <= c.inner + 1; ++j) around.push_back(f[(c.first + j) % f.size()]);
   auto give_up = [&](int u) {
@@ -221,6 +257,7 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
     g_floor = g_min - k * o.repair_band * g.arrival_span(around);
   }
   const double radius = std::min(k, o.repair_radius_steps) * o.repair_radius * longest;
+  places.refill(p, radius + longest, g.arrival_span(around), std::uint64_t(out.fixes + 1));
   const int before = g.face_count();
   const int removed = g.remove_around(around, radius, g_floor);
   out.fixes += 1;
@@ -228,7 +265,12 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
   s << "deadlock repaired (" << out.fixes << " fixes): repair " << k << " here, radius "
     << radius / longest << " b2, " << removed << " of " << before << " panels deleted";
   note = s.str();
-  if (g.face_count() == 0) g.start(out.initial);
+  if (g.face_count() == 0) {
+    // Z is grown again from the first panel: the places' repair counts start over (else the
+    // places near the start, counted up by the repairs that deleted Z, are given up at once).
+    g.start(out.initial);
+    places.restart();
+  }
   return true;
 }
 
@@ -248,14 +290,16 @@ GrowOutcome grow_front(Grower& g, const PanelOptions& o, Progress& progress,
       on_front[v] = 1;
     }
   };
+  RepairPlaces places(o.seed, o.repair_shuffle, o.repair_lead);
+  // Queue priority: G, reordered in the places re-filled after a repair.
+  auto priority = [&](int u) { return places.priority(u, g.position(u).to_double(), g.arrival_time(u)); };
   auto push_all = [&] {
     pq = {};
     for (std::size_t i = 0; i < g.front().size(); ++i)
-      if (!g.finished(i)) pq.push({g.arrival_time(g.front()[i]), g.front()[i]});
+      if (!g.finished(i)) pq.push({priority(g.front()[i]), g.front()[i]});
   };
   mark_front();
   push_all();
-  std::map<std::array<long, 3>, int> failures;
   // Z before the repairs, at its largest: returned if the growing ends unfinished with less
   // (repairs near the start can delete most of Z and the re-grown Z can end smaller).
   std::vector<PlacedPanel> largest;
@@ -304,7 +348,7 @@ GrowOutcome grow_front(Grower& g, const PanelOptions& o, Progress& progress,
         for (int k = 0; k < p.sides; ++k) {
           const int u = p.nodes[k];
           if (std::size_t(u) < on_front.size() && on_front[u] && !g.outside(u))
-            pq.push({g.arrival_time(u), u});
+            pq.push({priority(u), u});
         }
       if (on_front[v]) pq.push({gv, v});
       if (out.fills % 10 == 0) {
@@ -317,7 +361,7 @@ GrowOutcome grow_front(Grower& g, const PanelOptions& o, Progress& progress,
     // Deadlock (Section 10.2, "Repairing Deadlocks").
     if (g.face_count() > int(largest.size())) largest = g.faces();
     std::string note;
-    if (!repair_deadlock(g, o, c, v, failures, stuck, out, note)) continue;
+    if (!repair_deadlock(g, o, c, v, places, stuck, out, note)) continue;
     mark_front();
     push_all();
     progress("grow", -1, note);

@@ -1,6 +1,10 @@
 #pragma once
 // Pieces of the growing pipeline shared by grow.cpp, panel.cpp and symmetry.cpp.
+#include <array>
+#include <cstdint>
 #include <functional>
+#include <map>
+#include <vector>
 
 #include "facet/zome_panel/grower.h"
 
@@ -26,6 +30,38 @@ struct SegmentChoice {
   int inner = 1;          ///< inner nodes to cover
 };
 SegmentChoice choose_segment(const Grower& g, std::size_t i, const std::vector<char>& stuck);
+
+/// Bookkeeping of the deadlock repairs (Section 10.2, "Repairing Deadlocks"): repairs are
+/// counted per place (a cell of 2 b2, b2 = phi^2 the longest strut, in Zome units), and the
+/// places re-filled after a repair may be queued in another order than by G alone.
+class RepairPlaces {
+ public:
+  RepairPlaces(std::uint64_t seed, double shuffle, double lead)
+      : seed_(seed), shuffle_(shuffle), lead_(lead) {}
+  /// Counts a repair at Zome position p; returns k, the repairs in its place so far.
+  int count(const std::array<double, 3>& p);
+  /// Z is grown again from the first panel: every place's count starts over (the counts of
+  /// the repairs that deleted Z would give the places near the start up at once).
+  void restart() { counts_.clear(); }
+  /// The re-fill of the repair `salt` around p (Zome units, within `radius`), `span` (about
+  /// one panel depth in G) scaling PanelOptions::repair_shuffle and repair_lead.
+  void refill(const std::array<double, 3>& p, double radius, double span, std::uint64_t salt);
+  /// Queue key of node `id` at Zome position q with arrival time G: G plus, in each re-filled
+  /// zone, u x shuffle x span (u in [0, 1) hashed from the seed, the repair and the node) minus
+  /// lead x span x (1 - distance / radius). G alone when both are 0.
+  double priority(int id, const std::array<double, 3>& q, double G) const;
+
+ private:
+  struct Zone {
+    std::array<double, 3> centre{};
+    double radius = 0, span = 0;
+    std::uint64_t salt = 0;
+  };
+  std::uint64_t seed_;
+  double shuffle_, lead_;
+  std::map<std::array<long, 3>, int> counts_;
+  std::vector<Zone> zones_;
+};
 
 struct GrowOutcome {
   PlacedPanel initial;

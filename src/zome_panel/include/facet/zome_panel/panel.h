@@ -6,6 +6,7 @@
 // mirror-symmetric about a user plane (Section 10.3).
 #include <array>
 #include <atomic>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,16 @@ struct PanelOptions {
   int repair_radius_steps = 4;
   double repair_band = 0;
   int max_repairs = 200;
+  /// After a repair the re-fill is ordered differently near the failed place (Section 10.2
+  /// re-grows in the same arrival-time order, which rebuilds the same front): front nodes within
+  /// the deleted radius + b2 of the failed node are queued by G + u x repair_shuffle x (the
+  /// spread of G over the panels at the segment, about one panel depth), u uniform in [0, 1)
+  /// from `seed`, the repair and the node (0: plain G). The same seed gives the same result.
+  double repair_shuffle = 0;
+  /// After a repair, front nodes in the same zone are queued earlier the nearer they are to
+  /// the failed node: G - repair_lead x (the spread) x (1 - distance / zone radius) (0: off).
+  double repair_lead = 0;
+  std::uint64_t seed = 1;
   /// Wall-clock limit in seconds (0: none) and an external stop flag (Ctrl-C): the largest
   /// valid partial paneling grown so far is returned with `complete == false`.
   double time_limit = 0;
