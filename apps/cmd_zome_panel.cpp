@@ -126,7 +126,7 @@ void register_zome_panel(CLI::App& app) {
   sp->add_option("--repair-shuffle", o->panel.repair_shuffle,
                  "Deadlock repair: the re-fill near the failed place is queued by G + u x this panel depths, u random (default 0: G)");
   sp->add_option("--repair-lead", o->panel.repair_lead,
-                 "Deadlock repair: the re-fill near the failed place starts there, queued up to this many panel depths earlier (default 0)");
+                 "Deadlock repair: the re-fill near the failed place starts there, queued up to this many panel depths earlier (< 0: later; default 0)");
   sp->add_option("--seed", o->panel.seed, "Seed of --repair-shuffle (default 1; the same seed gives the same result)");
   sp->add_option("--time-limit", o->panel.time_limit, "Seconds; then the partial paneling is written (default 0: none)");
   sp->add_flag("--no-check", o->skip_check, "Skip the independent exact check of the result");

@@ -69,7 +69,7 @@ void validate(const PanelOptions& o) {
   if (o.repair_radius_steps < 1) throw InputError("zome panel: --repair-radius-steps must be >= 1");
   if (!(o.repair_band >= 0)) throw InputError("zome panel: --repair-band must be >= 0");
   if (!(o.repair_shuffle >= 0)) throw InputError("zome panel: --repair-shuffle must be >= 0");
-  if (!(o.repair_lead >= 0)) throw InputError("zome panel: --repair-lead must be >= 0");
+  if (!std::isfinite(o.repair_lead)) throw InputError("zome panel: --repair-lead must be a number");
   if (o.mode == Mode::Symmetry && (o.plane_type < 1 || o.plane_type > 3))
     throw InputError("zome panel: --plane-type must be 1, 2 or 3");
 }
@@ -196,7 +196,7 @@ int RepairPlaces::count(const std::array<double, 3>& p) {
 }
 
 void RepairPlaces::refill(const std::array<double, 3>& p, double radius, double span, std::uint64_t salt) {
-  if (shuffle_ > 0 || lead_ > 0) zones_.push_back({p, radius, span, salt});
+  if (shuffle_ > 0 || lead_ != 0) zones_.push_back({p, radius, span, salt});
 }
 
 double RepairPlaces::priority(int id, const std::array<double, 3>& q, double G) const {

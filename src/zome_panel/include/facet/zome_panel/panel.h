@@ -66,8 +66,9 @@ struct PanelOptions {
   /// spread of G over the panels at the segment, about one panel depth), u uniform in [0, 1)
   /// from `seed`, the repair and the node (0: plain G). The same seed gives the same result.
   double repair_shuffle = 0;
-  /// After a repair, front nodes in the same zone are queued earlier the nearer they are to
-  /// the failed node: G - repair_lead x (the spread) x (1 - distance / zone radius) (0: off).
+  /// After a repair, front nodes in the same zone are queued earlier (later for a negative
+  /// value) the nearer they are to the failed node: G - repair_lead x (the spread) x
+  /// (1 - distance / zone radius) (0: off).
   double repair_lead = 0;
   std::uint64_t seed = 1;
   /// Wall-clock limit in seconds (0: none) and an external stop flag (Ctrl-C): the largest
