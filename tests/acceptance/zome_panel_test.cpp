@@ -110,9 +110,9 @@ Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
 }
 
 /// Fraction of the area of S whose face centroids have their closest point on Z off the
-/// boundary of Z (by brute force over Z's faces, fanned into triangles): the part of S that Z
-/// spans.
-double covered_fraction(const PolyMesh& s, const zome::ZomeModel& z) {
+/// boundary of Z and within `max_gap` of it (by brute force over Z's faces, fanned into
+/// triangles): the part of S that Z spans (no bound: holes in Z only).
+double covered_fraction(const PolyMesh& s, const zome::ZomeModel& z, double max_gap = 1e300) {
   std::vector<Eigen::Vector3d> w;
   for (const auto& n : z.nodes) {
     const auto p = z.transform.apply(n);
@@ -145,7 +145,7 @@ double covered_fraction(const PolyMesh& s, const zome::ZomeModel& z) {
       const double t = std::clamp((q - w[a]).dot(e) / e.squaredNorm(), 0.0, 1.0);
       on_boundary = on_boundary || (w[a] + t * e - q).norm() < 1e-9 * (1 + w[a].norm());
     }
-    if (!on_boundary) covered += area;
+    if (!on_boundary && best <= max_gap * max_gap) covered += area;
   }
   return covered / total;
 }
@@ -169,9 +169,10 @@ TEST_P(CurvedPatch, CompleteWithoutHoles) {
   expect_valid_paneling(out);
   const zome::ZomeModel m = zome::read_model(out);  // also checks the panel codes per face
   const PolyMesh s = read_mesh(in);
-  const double covered = covered_fraction(s, m);
-  EXPECT_GE(covered, 0.95);
-  EXPECT_NEAR(j["result"]["covered_area_fraction"].get<double>(), covered, 0.01);
+  EXPECT_GE(covered_fraction(s, m), 0.95);  // no hole in Z
+  // The report's figure: S within half the longest strut (0.5 b2) of Z's interior.
+  const double b2 = zome::kPhi * zome::kPhi * m.transform.scale;
+  EXPECT_NEAR(j["result"]["covered_area_fraction"].get<double>(), covered_fraction(s, m, 0.5 * b2), 0.01);
   // The panel code of every face is in the .zome.json; its counts are the report's.
   const auto file = read_json(out);
   ASSERT_EQ(file["face_panel_types"].size(), m.faces.size());
