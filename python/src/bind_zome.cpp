@@ -208,7 +208,7 @@ void bind_panel(py::module_& m) {
       [](const Mesh& mesh, const py::object& b1, const py::object& faces, const std::string& mode,
          const py::object& plane, int plane_type, const py::object& start, double alpha, int max_depth,
          int branching, int fill_budget, double repair_radius, int repair_radius_steps, double repair_band,
-         const py::object& cut_plane,
+         double repair_shuffle, double repair_lead, std::uint64_t seed, const py::object& cut_plane,
          const py::object& component, bool fill_holes, bool cut_seams, double time_limit, bool check,
          int threads, const py::object& progress) {
         zome_panel::PanelOptions p;
@@ -222,6 +222,9 @@ void bind_panel(py::module_& m) {
         p.repair_radius = repair_radius;
         p.repair_radius_steps = repair_radius_steps;
         p.repair_band = repair_band;
+        p.repair_shuffle = repair_shuffle;
+        p.repair_lead = repair_lead;
+        p.seed = seed;
         p.time_limit = time_limit;
         if (threads < 0) throw InputError("zome.panel: threads must be >= 0");
         p.threads = threads;
@@ -257,6 +260,7 @@ void bind_panel(py::module_& m) {
       py::arg("alpha") = d.alpha, py::arg("max_depth") = d.max_depth, py::arg("branching") = d.branching,
       py::arg("fill_budget") = d.fill_budget, py::arg("repair_radius") = d.repair_radius,
       py::arg("repair_radius_steps") = d.repair_radius_steps, py::arg("repair_band") = d.repair_band,
+      py::arg("repair_shuffle") = d.repair_shuffle, py::arg("repair_lead") = d.repair_lead, py::arg("seed") = d.seed,
       py::arg("cut_plane") = py::none(), py::arg("component") = py::none(), py::arg("fill_holes") = false,
       py::arg("cut_seams") = false, py::arg("time_limit") = d.time_limit, py::arg("check") = true,
       py::arg("threads") = 0, py::arg("progress") = py::none(),
@@ -277,7 +281,9 @@ are filled optimally (Algorithm 10.1) with panels of P (29 triangles, 118 quads,
       (3000): recursion steps per segment filling; repair_radius (1): the k-th deadlock repair
       in a place deletes the panels within min(k, repair_radius_steps) x this x b2
       (repair_radius_steps 4); repair_band (0: off): panels more than k x this panel depths
-      behind the segment are kept; time_limit: seconds (0: none), then the
+      behind the segment are kept; repair_shuffle, repair_lead (0: off) reorder the re-fill
+      near a failed place (random under seed, 1; the failed place first, last if negative);
+      time_limit: seconds (0: none), then the
       largest valid partial paneling is returned (status "time_limit").
   Input preparation (Section 10.5, as the CLI's options; applied in this order): cut_plane =
       (x, y, z, nx, ny, nz) keeps the faces in front of the plane; component="largest" keeps
@@ -287,7 +293,7 @@ are filled optimally (Algorithm 10.1) with panels of P (29 triangles, 118 quads,
       "preparation" section says what was done.
   check: the independent exact check of the result (check_paneling, zome check, mirror
       symmetry); False skips it (CLI --no-check). threads: OpenMP threads (0: all cores).
-      The growing is deterministic (no seed).
+      The growing is deterministic (the same seed gives the same result).
   progress: callable(stage, fraction) ("field", "grow", "stats").
 Returns (ZomeModel, report): the report of `facet zome panel --report` without the file names
 (preparation if any, options, result with Table 10.1's columns and timings, mode_table_10_1, panels_by_type,
