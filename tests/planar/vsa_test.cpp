@@ -131,8 +131,8 @@ TEST(Vsa, RepairMergesCollapsedCornersAndGuardsRegions) {
 }
 
 // The repair runs until no panel is non-simple by a margin stricter than the fabrication
-// check's, up to 20 rounds: the generated genus-2 double torus at 16 proxies needs more than the
-// 6 rounds that were the default (and leaves a non-simple panel with them).
+// check's, up to 20 rounds: the generated genus-2 double torus at 16 proxies needs more than 6
+// rounds (and leaves a non-simple panel with 6).
 TEST(Vsa, RepairRoundsEndWithSimplePanelsOnDoubleTorus) {
   VsaOptions o;
   o.proxies = 16;
