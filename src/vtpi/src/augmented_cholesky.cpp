@@ -22,20 +22,43 @@ constexpr double kRelativeShift = 1e-7;
 constexpr int kMaxRefinements = 10;
 constexpr double kRefinementTolerance = 1e-15;
 
+}  // namespace
+}  // namespace facet::vtpi::detail
+
+// OpenBLAS's thread control where the BLAS is OpenBLAS (weak: absent with another BLAS).
+extern "C" {
+void openblas_set_num_threads(int) __attribute__((weak));
+int openblas_get_num_threads(void) __attribute__((weak));
+}
+
+namespace facet::vtpi::detail {
+namespace {
+
 /// CHOLMOD's supernodal factorization opens OpenMP regions with a compiled-in 4 threads
 /// (CHOLMOD_OMP_NUM_THREADS) around loops of a few hundred entries; on a 2-core machine their
 /// wake-ups cost more than the loops (fertility: 2.6 s of system time in futex calls for a
 /// 4.9 s solve). Inside this guard every OpenMP region of the calling thread runs serially
-/// (max-active-levels 0); the BLAS kernels keep their own threads.
+/// (max-active-levels 0), and so does OpenBLAS: the supernodes of these factors are too small
+/// for its threads (sword: 41.7 s wall with two against 37.3 s with one).
 class SerialOpenMp {
  public:
-  SerialOpenMp() : levels_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
-  ~SerialOpenMp() { omp_set_max_active_levels(levels_); }
+  SerialOpenMp() : levels_(omp_get_max_active_levels()) {
+    omp_set_max_active_levels(0);
+    if (openblas_get_num_threads && openblas_set_num_threads) {
+      blas_threads_ = openblas_get_num_threads();
+      if (blas_threads_ > 1) openblas_set_num_threads(1);
+    }
+  }
+  ~SerialOpenMp() {
+    omp_set_max_active_levels(levels_);
+    if (blas_threads_ > 1) openblas_set_num_threads(blas_threads_);
+  }
   SerialOpenMp(const SerialOpenMp&) = delete;
   SerialOpenMp& operator=(const SerialOpenMp&) = delete;
 
  private:
   int levels_;
+  int blas_threads_ = 0;
 };
 
 }  // namespace
