@@ -10,6 +10,11 @@
 //   facet_bench_planar_planarize grid N [PRESET]  the generated twisted N x N quad grid
 //                                               (facet generate quad-grid --resolution N;
 //                                               N = 320: 102400 quads)
+//   facet_bench_planar_planarize distance INPUT OUTPUT
+//                                               any planarizer's OUTPUT (e.g. a peer's) against
+//                                               INPUT with the figures of the `mesh` rows: mean /
+//                                               max vertex displacement (same vertex count only),
+//                                               Hausdorff / RMS both ways, output planarity
 // Options after the mode: --warm-start N (default: the library's), --time-limit S,
 // --solver auto|newton|ipopt (default auto: Newton on the points-only form, Ipopt on failure),
 // --kkt auto|mumps|cholesky (the Newton path's KKT factorization; default auto: MUMPS),
@@ -85,6 +90,27 @@ void run(const std::string& name, const PolyMesh& mesh, const std::string& prese
   std::fflush(stdout);
 }
 
+/// The `distance` mode: the figures `run` prints, for an output written by any tool.
+int distance(const std::string& input, const std::string& output) {
+  const PolyMesh in = read_mesh(input), out = read_mesh(output);
+  std::printf("| input | output | faces | mean / max displacement (%% diag) | Hausdorff out->in / in->out / max (%% diag) | "
+              "RMS out->in / in->out / pooled (%% diag) | delta_PQ max / k-gon max |\n|---|---|---|---|---|---|---|\n");
+  std::string disp = "n/a (vertex count differs)";
+  if (in.n_vertices() == out.n_vertices()) {
+    const Summary s = vertex_displacement(out, in);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.4f / %.3f", 100 * s.mean, 100 * s.max);
+    disp = buf;
+  }
+  const SurfaceDistance d = surface_distance(out, in);  // relative to the input's diagonal
+  const PlanarityReport p = planarity(out);
+  std::printf("| %s | %s | %zu | %s | %.3f / %.3f / %.3f | %.4f / %.4f / %.4f | %.2e / %.2e |\n",
+              fs::path(input).filename().c_str(), fs::path(output).filename().c_str(), out.n_faces(), disp.c_str(),
+              100 * d.hausdorff_a_to_b, 100 * d.hausdorff_b_to_a, 100 * d.hausdorff, 100 * d.rms_a_to_b,
+              100 * d.rms_b_to_a, 100 * d.rms, p.quads.max, p.polygons.max);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -123,6 +149,10 @@ int main(int argc, char** argv) {
       run(name, m, pos.size() > 1 ? pos[1] : "HLL", planar::NormalInit::Standard);
       return 0;
     }
+    if (mode == "distance") {
+      if (pos.size() < 2) return std::fprintf(stderr, "usage: distance INPUT OUTPUT\n"), 2;
+      return distance(pos[0], pos[1]);
+    }
     if (mode == "grid") {
       if (pos.empty()) return std::fprintf(stderr, "usage: grid N [PRESET]\n"), 2;
       const int n = std::atoi(pos[0].c_str());
@@ -154,7 +184,7 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    std::fprintf(stderr, "unknown mode '%s' (table, scaling, mesh)\n", mode.c_str());
+    std::fprintf(stderr, "unknown mode '%s' (table, scaling, mesh, grid, distance)\n", mode.c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
