@@ -17,7 +17,7 @@
 //                                               Hausdorff / RMS both ways, output planarity
 // Options after the mode: --warm-start N (default: the library's), --time-limit S,
 // --solver auto|newton|ipopt (default auto: Newton on the points-only form, Ipopt on failure),
-// --kkt auto|mumps|cholesky (the Newton path's KKT factorization; default auto: MUMPS),
+// --kkt auto|mumps|cholesky (the Newton path's KKT factorization; default auto: CHOLMOD, MUMPS where it cannot),
 // --trace L (the solver's print level: 1 iterations, 6 every factorization).
 // Prints one Markdown row per run; figures go into the issue note with the machine.
 #include <sys/resource.h>
