@@ -273,8 +273,26 @@ TEST(DualizeCli, BowTiesExitOneNamingTheFacesOrAreRepaired) {
   EXPECT_EQ(si.face_pairs, 0);
 }
 
-// The star-shape rows of the dual-face repair (dualize and spaceframe): exact Jacobian and
-// Hessian against finite differences, and the value d . ((x_a - c) x (x_b - c)).
+// For a repair row block on a 6-point layout: exact Jacobian and Hessian against finite
+// differences at three random points, and row `r`'s value against `value(x)`.
+template <class Block, class Value>
+void check_repair_rows(const Block& c, const vtpi::Layout& l, std::mt19937& rng, int r, Value value) {
+  std::uniform_real_distribution<> u(-1, 1);
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<double> x(l.size());
+    for (auto& v : x) v = u(rng);
+    const auto e = vtpi::check_block(c, x);
+    EXPECT_LT(e.gradient, 1e-6);
+    EXPECT_LT(e.hessian, 1e-6);
+    std::vector<double> g(c.rows());
+    c.eval(x.data(), g.data());
+    auto p = [&](int i) { return Eigen::Vector3d(x[l.point(i)], x[l.point(i) + 1], x[l.point(i) + 2]); };
+    EXPECT_NEAR(g[r], value(p), 1e-14);
+  }
+}
+
+// The star-shape rows of the dual-face repair (dualize and spaceframe): derivatives, and the
+// value d . ((x_a - c) x (x_b - c)).
 TEST(DualizeStarRows, DerivativesAndValue) {
   const vtpi::Layout l{6, 2, 0};
   std::mt19937 rng(3);
@@ -282,42 +300,23 @@ TEST(DualizeStarRows, DerivativesAndValue) {
   std::vector<planar::detail::StarFaceRow> rows;
   for (int k = 0; k < 8; ++k)
     rows.push_back({k % 6, (k + 2) % 6, {u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, 0.0});
-  planar::detail::StarFaceConstraints c(l, rows);
-  for (int trial = 0; trial < 3; ++trial) {
-    std::vector<double> x(l.size());
-    for (auto& v : x) v = u(rng);
-    const auto e = vtpi::check_block(c, x);
-    EXPECT_LT(e.gradient, 1e-6);
-    EXPECT_LT(e.hessian, 1e-6);
-    std::vector<double> g(c.rows());
-    c.eval(x.data(), g.data());
-    const auto& w = rows[1];
-    const Eigen::Vector3d a(x[l.point(w.a)] - w.centre[0], x[l.point(w.a) + 1] - w.centre[1], x[l.point(w.a) + 2] - w.centre[2]);
-    const Eigen::Vector3d b(x[l.point(w.b)] - w.centre[0], x[l.point(w.b) + 1] - w.centre[1], x[l.point(w.b) + 2] - w.centre[2]);
-    EXPECT_NEAR(g[1], Eigen::Vector3d(w.direction[0], w.direction[1], w.direction[2]).dot(a.cross(b)), 1e-14);
-  }
+  const planar::detail::StarFaceConstraints c(l, rows);
+  const auto& w = rows[1];
+  const Eigen::Vector3d centre(w.centre[0], w.centre[1], w.centre[2]);
+  const Eigen::Vector3d d(w.direction[0], w.direction[1], w.direction[2]);
+  check_repair_rows(c, l, rng, 1, [&](auto p) { return d.dot((p(w.a) - centre).cross(p(w.b) - centre)); });
 }
 
-// The oriented-triangle rows of the VSA panel repair: exact Jacobian and Hessian against finite
-// differences, and the value d . ((x_b - x_a) x (x_c - x_a)).
+// The oriented-triangle rows of the VSA panel repair: derivatives, and the value
+// d . ((x_b - x_a) x (x_c - x_a)).
 TEST(OrientedTriangleRows, DerivativesAndValue) {
   const vtpi::Layout l{6, 2, 0};
   std::mt19937 rng(5);
   std::uniform_real_distribution<> u(-1, 1);
   std::vector<planar::detail::OrientedTriangleRow> rows;
   for (int k = 0; k < 8; ++k) rows.push_back({k % 6, (k + 1) % 6, (k + 3) % 6, {u(rng), u(rng), u(rng)}, 0.0});
-  planar::detail::OrientedTriangleConstraints c(l, rows);
-  for (int trial = 0; trial < 3; ++trial) {
-    std::vector<double> x(l.size());
-    for (auto& v : x) v = u(rng);
-    const auto e = vtpi::check_block(c, x);
-    EXPECT_LT(e.gradient, 1e-6);
-    EXPECT_LT(e.hessian, 1e-6);
-    std::vector<double> g(c.rows());
-    c.eval(x.data(), g.data());
-    const auto& w = rows[2];
-    auto p = [&](int i) { return Eigen::Vector3d(x[l.point(i)], x[l.point(i) + 1], x[l.point(i) + 2]); };
-    const Eigen::Vector3d d(w.direction[0], w.direction[1], w.direction[2]);
-    EXPECT_NEAR(g[2], d.dot((p(w.b) - p(w.a)).cross(p(w.c) - p(w.a))), 1e-14);
-  }
+  const planar::detail::OrientedTriangleConstraints c(l, rows);
+  const auto& w = rows[2];
+  const Eigen::Vector3d d(w.direction[0], w.direction[1], w.direction[2]);
+  check_repair_rows(c, l, rng, 2, [&](auto p) { return d.dot((p(w.b) - p(w.a)).cross(p(w.c) - p(w.a))); });
 }

@@ -14,14 +14,7 @@ V3 cross(const V3& u, const V3& v) {
   return {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
 }
 double dot(const V3& u, const V3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
-/// [Row::lower, inf) for rows that carry their own lower bound.
-template <class Row>
-void lower_bounds(const std::vector<Row>& rows, double* lower, double* upper) {
-  for (std::size_t r = 0; r < rows.size(); ++r) lower[r] = rows[r].lower, upper[r] = vtpi::Problem::inf;
-}
 }  // namespace
-
-void StarFaceConstraints::bounds(double* lower, double* upper) const { lower_bounds(rows_, lower, upper); }
 
 void StarFaceConstraints::eval(const double* x, double* g) const {
   for (std::size_t r = 0; r < rows_.size(); ++r) {
@@ -71,8 +64,6 @@ void StarFaceConstraints::hessian_values(const double*, const double* lambda, do
 }
 
 // g = d . (a x b + b x c + c x a): three pairs, each bilinear like a star row with centre 0.
-void OrientedTriangleConstraints::bounds(double* lower, double* upper) const { lower_bounds(rows_, lower, upper); }
-
 void OrientedTriangleConstraints::eval(const double* x, double* g) const {
   for (std::size_t r = 0; r < rows_.size(); ++r) {
     const Row& w = rows_[r];

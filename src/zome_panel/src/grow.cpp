@@ -292,7 +292,9 @@ GrowOutcome grow_front(Grower& g, const PanelOptions& o, Progress& progress,
   };
   RepairPlaces places(o.seed, o.repair_shuffle, o.repair_lead);
   // Queue priority: G, reordered in the places re-filled after a repair.
-  auto priority = [&](int u) { return places.priority(u, g.position(u).to_double(), g.arrival_time(u)); };
+  auto priority = [&](int u) {
+    return places.reorders() ? places.priority(u, g.position(u).to_double(), g.arrival_time(u)) : g.arrival_time(u);
+  };
   auto push_all = [&] {
     pq = {};
     for (std::size_t i = 0; i < g.front().size(); ++i)

@@ -50,6 +50,8 @@ class RepairPlaces {
   /// zone, u x shuffle x span (u in [0, 1) hashed from the seed, the repair and the node) minus
   /// lead x span x (1 - distance / radius). G alone when both are 0.
   double priority(int id, const std::array<double, 3>& q, double G) const;
+  /// False while no re-fill reorders the queue (the defaults): the key is G itself.
+  bool reorders() const { return !zones_.empty(); }
 
  private:
   struct Zone {

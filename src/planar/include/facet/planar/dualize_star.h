@@ -3,12 +3,26 @@
 // intersecting dual faces, the same repair of the dual layer of `facet spaceframe`, and the
 // repair of non-simple VSA panels.
 #include <array>
+#include <string>
 #include <vector>
 
 #include "facet/vtpi/engine.h"
 #include "facet/vtpi/terms.h"
 
 namespace facet::planar::detail {
+
+/// A RowConstraints block whose rows carry their own lower bound (`Row::lower`), each row's
+/// range [Row::lower, inf); the shared base of the two row kinds below.
+template <class RowT>
+class LowerBoundedRows : public vtpi::RowConstraints<RowT> {
+ public:
+  using Row = RowT;
+  LowerBoundedRows(vtpi::Layout layout, std::vector<Row> rows)
+      : vtpi::RowConstraints<Row>(layout, std::move(rows), 0.0, vtpi::Problem::inf) {}
+  void bounds(double* lower, double* upper) const override {
+    for (std::size_t r = 0; r < this->rows_.size(); ++r) lower[r] = this->rows_[r].lower, upper[r] = vtpi::Problem::inf;
+  }
+};
 
 /// Star-shaped dual faces (the repair of Section 3.4's open problem): for a dual face with
 /// corners x_0..x_{k-1} (the points of the input vertex's faces, in order) and a fixed centre c
@@ -21,13 +35,10 @@ struct StarFaceRow {
   std::array<double, 3> centre{}, direction{};
   double lower = 0;
 };
-class StarFaceConstraints : public vtpi::RowConstraints<StarFaceRow> {
+class StarFaceConstraints : public LowerBoundedRows<StarFaceRow> {
  public:
-  using Row = StarFaceRow;
-  StarFaceConstraints(vtpi::Layout layout, std::vector<Row> rows)
-      : RowConstraints(layout, std::move(rows), 0.0, vtpi::Problem::inf) {}
+  using LowerBoundedRows::LowerBoundedRows;
   std::string name() const override { return "star_faces"; }
-  void bounds(double* lower, double* upper) const override;  ///< [Row::lower, inf)
   void eval(const double* x, double* g) const override;
   void jacobian_pattern(std::vector<vtpi::Entry>& out) const override;
   void jacobian_values(const double* x, double* values) const override;
@@ -46,13 +57,10 @@ struct OrientedTriangleRow {
   std::array<double, 3> direction{};
   double lower = 0;
 };
-class OrientedTriangleConstraints : public vtpi::RowConstraints<OrientedTriangleRow> {
+class OrientedTriangleConstraints : public LowerBoundedRows<OrientedTriangleRow> {
  public:
-  using Row = OrientedTriangleRow;
-  OrientedTriangleConstraints(vtpi::Layout layout, std::vector<Row> rows)
-      : RowConstraints(layout, std::move(rows), 0.0, vtpi::Problem::inf) {}
+  using LowerBoundedRows::LowerBoundedRows;
   std::string name() const override { return "oriented_triangles"; }
-  void bounds(double* lower, double* upper) const override;  ///< [Row::lower, inf)
   void eval(const double* x, double* g) const override;
   void jacobian_pattern(std::vector<vtpi::Entry>& out) const override;
   void jacobian_values(const double* x, double* values) const override;
