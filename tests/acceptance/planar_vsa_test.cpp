@@ -51,6 +51,10 @@ TEST(AcceptanceVsa, BunnyClosed60) { check_vsa("closed", "bunny.obj", 60, "", 0.
 TEST(AcceptanceVsa, SpotClosed60) { check_vsa("closed", "spot.obj", 60, "", 0.1); }
 TEST(AcceptanceVsa, SpotClosed200) { check_vsa("closed", "spot.obj", 200, "", 0.1); }
 TEST(AcceptanceVsa, BunnyClosed200) { check_vsa("closed", "bunny.obj", 200, "", 0.05); }
+// Defect-free only since the merge takes edges up to a fifth of the panel's median edge.
+TEST(AcceptanceVsa, ElkClosed200) { check_vsa("closed", "elk_10k.off", 200, "", 0.1); }
+TEST(AcceptanceVsa, FertilityClosed60) { check_vsa("closed", "fertility_10k.off", 60, "", 0.1); }
+TEST(AcceptanceVsa, FertilityClosed200) { check_vsa("closed", "fertility_10k.off", 200, "", 0.1); }
 
 // Pins a limitation (issue 18): on the closed 10k-triangle elk with 60 proxies the solve
 // succeeds, but some panels stay non-simple after the repair rounds; `facet vsa` exits 1 naming

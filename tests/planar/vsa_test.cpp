@@ -146,6 +146,23 @@ TEST(Vsa, RepairRoundsEndWithSimplePanelsOnDoubleTorus) {
   EXPECT_GT(condition(check_panels(six.mesh, {1e-8, false, false}), "simple_panels")->count, 0);
 }
 
+// The merge takes edges up to a fifth of the panel's median edge (`repair_collapse` 0.2): corners
+// that came close, not only together, become one corner of four regions. On the double torus at
+// 20 proxies that ends with simple panels; merging only edges below 0.02 of the median leaves a
+// non-simple one after all rounds.
+TEST(Vsa, RepairMergesShortEdgesOnDoubleTorus) {
+  VsaOptions o;
+  o.proxies = 20;
+  EXPECT_EQ(o.repair_collapse, 0.2);
+  const VsaResult r = vsa_planar(generate::double_torus(), o, Progress::none());
+  ASSERT_TRUE(r.success) << r.status;
+  EXPECT_GT(r.repair_merges, 0);
+  EXPECT_TRUE(check_panels(r.mesh, {1e-8, false, false}).buildable());
+  o.repair_collapse = 0.02;
+  const VsaResult tight = vsa_planar(generate::double_torus(), o, Progress::none());
+  EXPECT_GT(condition(check_panels(tight.mesh, {1e-8, false, false}), "simple_panels")->count, 0);
+}
+
 // The repair's patience rule: stop once the fewest non-simple panels of any round has not
 // fallen for `patience` rounds (0: never). On the double torus at 16 proxies the count does not
 // fall every round, so patience 1 ends the repair with fewer solves than without the rule.

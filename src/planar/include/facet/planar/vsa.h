@@ -53,7 +53,7 @@ struct VsaOptions {
   /// The repair's remedy before guarding (ours): a non-simple panel whose shortest edge is below
   /// this fraction of its median edge has that edge's two corners merged into one (four regions
   /// meet there). 0: never.
-  double repair_collapse = 0.02;
+  double repair_collapse = 0.2;
   /// Iteration cap of each repair re-solve (the first solve has the solver's own). A guarded
   /// re-solve that fails is given up: guarding stops and the regions it was for are split.
   int repair_max_iterations = 100;
