@@ -311,6 +311,7 @@ json dualize_options_json(const DualizeCli& c, const planar::DualizeOptions& o) 
                    {"count_self_intersections", o.count_self_intersections},
                    {"repair_rounds", o.repair_rounds},
                    {"repair_star_margin", o.repair_star_margin},
+                   {"repair_star_step", o.repair_star_step},
                    {"repair_fairing", o.repair_fairing},
                    {"repair_normals", o.repair_normals},
                    {"repair_growth", o.repair_growth},
@@ -458,6 +459,8 @@ void register_dualize(CLI::App& app) {
                "Re-solves with E_fair/E_norm raised around non-simple or intersecting dual faces (0: off)");
   non_negative("--repair-star-margin", c->o.repair_star_margin,
                "Repair: each fan triangle of a repaired face keeps at least this fraction of its preferred area");
+  non_negative("--repair-star-step", c->o.repair_star_step,
+               "Repair: star margin added per round after the first");
   non_negative("--repair-fairing", c->o.repair_fairing,
                "Local E_fair weight added in the first repair round (x --repair-growth per round)");
   non_negative("--repair-normals", c->o.repair_normals,

@@ -251,6 +251,46 @@ TEST(DualizeVerify, NamesTheBowTieAndTheCrossingPair) {
   EXPECT_NE(f.summary().find("simple_faces (1 face: 1)"), std::string::npos) << f.summary();
 }
 
+// verify_dual lists the first 100 failing elements by default and every one on request (the
+// repair region is built from the full list): 120 separate bow-tie quads.
+TEST(DualizeVerify, ListsEveryFailingFaceOnRequest) {
+  std::vector<Vec3> p;
+  std::vector<std::vector<int>> faces;
+  for (int i = 0; i < 120; ++i) {
+    const int b = static_cast<int>(p.size());
+    const double x = 3.0 * i;
+    for (const Vec3& q : {Vec3(x, 0, 0), Vec3(x + 1, 1, 0), Vec3(x + 1, 0, 0), Vec3(x, 1, 0)}) p.push_back(q);
+    faces.push_back({b, b + 1, b + 2, b + 3});
+  }
+  const PolyMesh m = soup_mesh(p, faces);
+  const FabricationReport listed = planar::verify_dual(m, 1e-9);
+  const FabricationReport all = planar::verify_dual(m, 1e-9, 1000);
+  ASSERT_EQ(listed.conditions[1].name, "simple_faces");
+  EXPECT_EQ(listed.conditions[1].count, 120);
+  EXPECT_EQ(listed.conditions[1].elements.size(), 100u);
+  EXPECT_EQ(all.conditions[1].count, 120);
+  ASSERT_EQ(all.conditions[1].elements.size(), 120u);
+  EXPECT_EQ(all.conditions[1].elements.back(), 119);
+}
+
+// The star rows' per-face margin keeps every corner of a repaired face apart: on the torus's
+// dual (bow-ties in the inner ring) one repair round leaves no defect. With a zero bound (rows
+// may end on it: a collapsed dual edge) the first round leaves 2 non-simple faces and 3 pairs.
+TEST(Dualize, OneRepairRoundRepairsTheTorusWithoutCollapsedEdges) {
+  const PolyMesh torus = generate::torus(32, 16);
+  planar::DualizeOptions o;
+  o.repair_rounds = 1;
+  const auto r = planar::dualize(torus, o, Progress::none());
+  ASSERT_TRUE(r.success) << r.status;
+  ASSERT_GT(r.non_simple_before, 0);
+  ASSERT_EQ(r.repair.size(), 1u);
+  EXPECT_EQ(r.non_simple_faces, 0);
+  EXPECT_EQ(r.self_intersecting_pairs, 0);
+  const SelfIntersections recount = count_self_intersections(r.mesh);
+  EXPECT_EQ(recount.non_simple_faces, 0);
+  EXPECT_EQ(recount.face_pairs, 0);
+}
+
 // The default torus's dual has bow-ties in its inner ring: without the repair the command exits
 // 1 naming them and writes nothing; --allow-self-intersections accepts them and says how many;
 // the default repair (star-shape rows) removes them.

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -262,6 +263,20 @@ std::vector<int> offending_faces(const FabricationReport& f) {
   return {out.begin(), out.end()};
 }
 
+/// verify_dual() listing every failing element: the repair region must hold all offending faces,
+/// not the first 100 the report lists (anchor.off: 130 bow-ties, 365 pairs).
+constexpr std::size_t kListAll = std::numeric_limits<std::size_t>::max() / 4;
+
+/// `f` with at most `max_listed` elements per condition (pairs: 2 ids each), as verify_dual()
+/// lists them by default.
+FabricationReport listed(FabricationReport f, std::size_t max_listed) {
+  for (auto& c : f.conditions) {
+    const std::size_t keep = max_listed * (c.element_kind == "face_pair" ? 2 : 1);
+    if (c.elements.size() > keep) c.elements.resize(keep);
+  }
+  return f;
+}
+
 long defect_count(const FabricationReport& f) {
   long n = 0;
   for (const auto& c : f.conditions)
@@ -322,8 +337,12 @@ void solve_with_retries(const VtpiSetup& s, const SolverOptions& solver, Dualize
 }
 
 /// Star-shape rows (detail::StarFaceConstraints) for the dual faces `faces`: centre the input
-/// vertex, direction its normal, lower bound `margin` times the row's value at the preferred
-/// positions. Rows touching a boundary corner point (which sits at the vertex) are left out.
+/// vertex, direction its normal, lower bound `margin` times the face's mean fan-triangle value at
+/// the preferred positions (the mean of the positive values; of the magnitudes if none is
+/// positive). A per-face bound, not per row: at a sharp crease a fan triangle of the preferred
+/// positions can be flat or negative, and a zero bound lets the solve collapse that dual edge
+/// (coincident corners: anchor.off, 51 of the 61 repaired faces still not simple at margin 0).
+/// Rows touching a boundary corner point (which sits at the vertex) are left out.
 std::shared_ptr<detail::StarFaceConstraints> star_rows(const VtpiSetup& s, const std::vector<char>& faces,
                                                        double margin) {
   std::vector<detail::StarFaceConstraints::Row> rows;
@@ -331,6 +350,9 @@ std::shared_ptr<detail::StarFaceConstraints> star_rows(const VtpiSetup& s, const
   for (int i = 0; i < s.l.planes; ++i) {
     if (!faces[i]) continue;
     const auto& cyc = s.d.faces[i];
+    const std::size_t first = rows.size();
+    double positive = 0, magnitude = 0;
+    int n_positive = 0;
     for (std::size_t k = 0; k < cyc.size(); ++k) {
       detail::StarFaceConstraints::Row r;
       r.a = cyc[k], r.b = cyc[(k + 1) % cyc.size()];
@@ -338,9 +360,15 @@ std::shared_ptr<detail::StarFaceConstraints> star_rows(const VtpiSetup& s, const
       r.centre = arr(s.p[i]);
       r.direction = arr(s.vn[i]);
       const Vec3 pa = s.d.preferred[r.a] - s.p[i], pb = s.d.preferred[r.b] - s.p[i];
-      r.lower = margin * std::max(0.0, s.vn[i].dot(pa.cross(pb)));
+      const double g = s.vn[i].dot(pa.cross(pb));
+      if (g > 0) positive += g, ++n_positive;
+      magnitude += std::abs(g);
       rows.push_back(r);
     }
+    const std::size_t n = rows.size() - first;
+    if (n == 0) continue;
+    const double scale = n_positive > 0 ? positive / n_positive : magnitude / static_cast<double>(n);
+    for (std::size_t r = first; r < rows.size(); ++r) rows[r].lower = margin * scale;
   }
   return std::make_shared<detail::StarFaceConstraints>(s.l, std::move(rows));
 }
@@ -372,9 +400,13 @@ void repair_self_intersections(const VtpiSetup& s, const SolverOptions& solver,
   w.local_norm.assign(s.l.planes, 0.0);
   std::vector<char> raised(s.l.planes, 0);  // faces in the repair region (cumulative)
   SolveResult current = res.solve;
+  // The defects of the iterate the next round starts from (the last re-solve's, kept or not):
+  // the region grows by them, else a round that moved the defects elsewhere is re-solved with
+  // the same region (bob.ply: 1 bow-tie / 0 pairs kept, then 2 / 6 in every later round).
+  FabricationReport current_fab = res.fabrication;
   double factor = 1;
   for (int round = 1; round <= o.repair_rounds; ++round, factor *= o.repair_growth) {
-    const std::vector<int> bad = offending_faces(res.fabrication);
+    const std::vector<int> bad = offending_faces(current_fab);
     if (bad.empty()) break;
     DualizeResult::RepairRound rr;
     rr.faces = static_cast<long>(bad.size());
@@ -411,9 +443,10 @@ void repair_self_intersections(const VtpiSetup& s, const SolverOptions& solver,
     }
     current = sr;
     PolyMesh m = output_mesh(s.d, points_of(sr, s.l), norm);
-    FabricationReport f = verify_dual(m, o.planarity_tolerance);
+    FabricationReport f = verify_dual(m, o.planarity_tolerance, kListAll);
     rr.non_simple_after = condition_count(f, "simple_faces");
     rr.pairs_after = condition_count(f, "no_self_intersections");
+    current_fab = f;
     if (defect_count(f) < defect_count(res.fabrication)) {
       rr.kept = true;
       res.solve = sr;
@@ -482,7 +515,7 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
   if (o.count_self_intersections) {
     progress("self-intersections", -1, "CGAL, exact predicates");
     Stopwatch w;
-    res.fabrication = verify_dual(res.mesh, o.planarity_tolerance);
+    res.fabrication = verify_dual(res.mesh, o.planarity_tolerance, kListAll);
     res.non_simple_before = condition_count(res.fabrication, "simple_faces");
     res.pairs_before = condition_count(res.fabrication, "no_self_intersections");
     res.seconds_self_intersections = w.seconds();
@@ -490,6 +523,7 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
       repair_self_intersections(*setup, solver, norm, res, progress, setup_clock);
     res.non_simple_faces = condition_count(res.fabrication, "simple_faces");
     res.self_intersecting_pairs = condition_count(res.fabrication, "no_self_intersections");
+    res.fabrication = listed(std::move(res.fabrication), 100);
   }
   res.after = planarity(res.mesh);
   res.face_planarity = face_polygon_planarity(res.mesh);

@@ -58,23 +58,25 @@ struct DualizeOptions {
   /// fabrication section (verify_dual). false: neither, and no repair.
   bool count_self_intersections = true;
   /// Repair of the Section 3.4 open problem (non-simple and intersecting dual faces): after the
-  /// solve, the faces verify_dual() names and the input vertices within `repair_rings` rings of
-  /// them form the repair region; every dual face of the region gets star-shape rows (each fan
-  /// triangle (input vertex, x_a, x_b) positively oriented along the vertex normal, at least
-  /// `repair_star_margin` + (round-1) `repair_star_step` times its value at the preferred
-  /// positions), and the problem is
-  /// re-solved from the current iterate. The region grows by the faces still offending, up to
-  /// `repair_rounds` rounds; the iterate with the fewest defects is kept (a failed re-solve
-  /// ends the repair). 0 rounds: no repair (VTPI only). A positive margin (0.01, 0.001) or one
-  /// ring more makes the decocube's first repair solve run past 60 s without converging; with
-  /// margin 0 and no ring each round takes 50-85 iterations.
+  /// solve, every face verify_dual() names (the full list, not the 100 the report keeps) and
+  /// the input vertices within `repair_rings` rings of them form the repair region; every dual
+  /// face of the region gets star-shape rows (each fan triangle (input vertex, x_a, x_b)
+  /// positively oriented along the vertex normal, at least `repair_star_margin` +
+  /// (round-1) `repair_star_step` times the face's mean fan-triangle value at the preferred
+  /// positions), and the problem is re-solved from the current iterate. The region grows by the
+  /// faces offending in the last re-solve's iterate (kept or not), up to `repair_rounds` rounds;
+  /// the iterate with the fewest defects is kept (a failed re-solve ends the repair). 0 rounds:
+  /// no repair (VTPI only). Margin 0 lets rows end on the bound, i.e. collapsed dual edges
+  /// (coincident corners, not simple): on anchor.off 51 of the 61 repaired faces still not
+  /// simple. Margin 0.001: decocube 3 bow-ties / 16 pairs after the first round (187
+  /// iterations); 0.01: 10 / 33 (305 iterations); 0 (rows per corner pair): 14 / 48.
   /// `repair_fairing` / `repair_normals` (default 0) also add local E_fair on the region's
   /// points and E_norm on its planes, times repair_growth^(round-1): on the decocube global
   /// fairing or E_norm raises the defects (w_fair 1: 66 bow-ties, w_norm 1: 207, from 18), so
   /// they are off unless asked for.
   int repair_rounds = 4;
   bool repair_star = true;
-  double repair_star_margin = 0.0;
+  double repair_star_margin = 0.001;
   double repair_star_step = 0.01;  ///< margin added per round after the first
   double repair_fairing = 0.0;
   double repair_normals = 0.0;
@@ -140,8 +142,10 @@ struct DualizeResult {
 /// pairs; nothing of the solver): "planar_faces" (k-gon planarity <= `planarity_tolerance`,
 /// element: face), "simple_faces" (every face a simple polygon in its plane, face),
 /// "no_self_intersections" (no two faces intersect other than in shared vertices/edges,
-/// face_pair). Face ids are the output face ids (= input vertex ids).
-FabricationReport verify_dual(const PolyMesh& dual, double planarity_tolerance);
+/// face_pair). Face ids are the output face ids (= input vertex ids); each condition lists its
+/// first `max_listed` failing elements (`count` is always the full number).
+FabricationReport verify_dual(const PolyMesh& dual, double planarity_tolerance,
+                              std::size_t max_listed = 100);
 
 DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& options, Progress& progress);
 
