@@ -288,10 +288,34 @@ json dualize_fabrication_json(const planar::DualizeResult& r) {
                       {"iterations", x.iterations}, {"status", x.status},
                       {"non_simple_faces_after", x.non_simple_after},
                       {"self_intersecting_pairs_after", x.pairs_after}, {"kept", x.kept}});
+  const auto& by = r.offending_by_ring;
   j["repair"] = {{"rounds", rounds},
                  {"non_simple_faces_before", r.non_simple_before},
-                 {"self_intersecting_pairs_before", r.pairs_before}};
+                 {"self_intersecting_pairs_before", r.pairs_before},
+                 {"offending_by_ring", {{"flat", by.flat}, {"crease", by.crease}, {"smooth", by.smooth},
+                                        {"flat_degrees", planar::DualizeResult::kFlatRingDegrees},
+                                        {"crease_degrees", planar::DualizeResult::kCreaseRingDegrees}}}};
   return j;
+}
+
+/// "; offending faces by their vertex's 1-ring: 12 flat (...: 4, 9, ...), ..." for the error.
+std::string offending_by_ring_text(const planar::DualizeResult& r) {
+  const auto& by = r.offending_by_ring;
+  auto ids = [](const std::vector<long>& v) {
+    std::string s;
+    for (std::size_t k = 0; k < std::min<std::size_t>(v.size(), 6); ++k) s += (k ? ", " : ": ") + std::to_string(v[k]);
+    return v.size() > 6 ? s + ", ..." : s;
+  };
+  char flat[160], crease[160];
+  std::snprintf(flat, sizeof flat,
+                " flat (every face normal within %g deg of the vertex normal: the neighbouring "
+                "tangent planes nearly coincide and do not fix the dual corners)",
+                planar::DualizeResult::kFlatRingDegrees);
+  std::snprintf(crease, sizeof crease, " at a crease (a face normal more than %g deg off)",
+                planar::DualizeResult::kCreaseRingDegrees);
+  return "; offending dual faces by their input vertex's 1-ring: " + std::to_string(by.flat.size()) + flat +
+         ids(by.flat) + "; " + std::to_string(by.crease.size()) + crease + ids(by.crease) + "; " +
+         std::to_string(by.smooth.size()) + " smooth" + ids(by.smooth);
 }
 
 /// Marks the defects the user accepted with --allow-self-intersections.
@@ -369,7 +393,8 @@ int run_dualize(DualizeCli& c, json& report) {
                               [&](const fs::path& p) { write_mesh(p, r.mesh, wo); }, report,
                               "dualize: " + r.fabrication.summary() + " (after " +
                                   std::to_string(r.repair.size()) +
-                                  " repair rounds; --allow-self-intersections accepts them)");
+                                  " repair rounds; --allow-self-intersections accepts them)" +
+                                  offending_by_ring_text(r));
   clock.restart();
   progress("write", -1, c.output);
   write_mesh(c.output, r.mesh, wo);

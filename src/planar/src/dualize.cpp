@@ -458,6 +458,34 @@ void repair_self_intersections(const VtpiSetup& s, const SolverOptions& solver,
   }
 }
 
+/// The largest angle (degrees) between a face normal of each input vertex's 1-ring and the
+/// vertex normal `vn`.
+std::vector<double> ring_spread_degrees(const PolyMesh& mesh, const std::vector<Vec3>& vn) {
+  std::vector<double> out(mesh.n_vertices(), 0.0);
+  for (auto v : mesh.vertices())
+    for (auto f : mesh.vf_range(v)) {
+      const Vec3 n = newell_normal(face_corners(mesh, f));
+      if (n.squaredNorm() == 0) continue;
+      const double c = std::clamp(n.dot(vn[v.idx()]), -1.0, 1.0);
+      out[v.idx()] = std::max(out[v.idx()], std::acos(c) * 180.0 / M_PI);
+    }
+  return out;
+}
+
+DualizeResult::OffendingByRing classify_offending(const PolyMesh& mesh, const std::vector<Vec3>& vn,
+                                                  const FabricationReport& f) {
+  DualizeResult::OffendingByRing out;
+  const std::vector<double> spread = ring_spread_degrees(mesh, vn);
+  for (int i : offending_faces(f)) {
+    const double s = spread[i];
+    (s <= DualizeResult::kFlatRingDegrees    ? out.flat
+     : s > DualizeResult::kCreaseRingDegrees ? out.crease
+                                             : out.smooth)
+        .push_back(i);
+  }
+  return out;
+}
+
 }  // namespace
 
 DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& progress) {
@@ -523,6 +551,7 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
       repair_self_intersections(*setup, solver, norm, res, progress, setup_clock);
     res.non_simple_faces = condition_count(res.fabrication, "simple_faces");
     res.self_intersecting_pairs = condition_count(res.fabrication, "no_self_intersections");
+    res.offending_by_ring = classify_offending(mesh, vn, res.fabrication);
     res.fabrication = listed(std::move(res.fabrication), 100);
   }
   res.after = planarity(res.mesh);

@@ -135,6 +135,17 @@ struct DualizeResult {
   std::vector<RepairRound> repair;
   /// Defects of the first solution (before the repair; -1 if not counted).
   long non_simple_before = -1, pairs_before = -1;
+  /// The dual faces still offending after the repair (non-simple or in an intersecting pair),
+  /// by the 1-ring of their input vertex: `flat` if every face normal there is within
+  /// kFlatRingDegrees of the vertex normal (the tangent planes of the vertex and its neighbours
+  /// nearly coincide, so the intersection points of its faces are ill-determined: a small tilt
+  /// moves them far; flat CAD regions), `crease` if one is more than kCreaseRingDegrees off (a
+  /// sharp feature that the vertex's one tangent plane cuts across), else `smooth`. All ids.
+  struct OffendingByRing {
+    std::vector<long> flat, crease, smooth;
+  };
+  OffendingByRing offending_by_ring;
+  static constexpr double kFlatRingDegrees = 10, kCreaseRingDegrees = 45;
 };
 
 /// The fabrication conditions of a planar dual mesh, from its coordinates alone (core's
