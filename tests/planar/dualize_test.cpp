@@ -291,6 +291,25 @@ TEST(Dualize, OneRepairRoundRepairsTheTorusWithoutCollapsedEdges) {
   EXPECT_EQ(recount.face_pairs, 0);
 }
 
+// The repair region grows by the defects of the iterate the next round starts from, also when
+// that round's result was not kept: on the 48 x 24 torus (rows with a zero bound) the first
+// round moves the defects (6 / 9 -> 10 / 15, not kept) and the second, with them in its region,
+// removes them all. Grown only by the kept result's defects, the second round re-solves the
+// first region and leaves 4 bow-ties / 6 pairs.
+TEST(Dualize, RepairRegionGrowsByTheLastIterateDefects) {
+  const PolyMesh torus = generate::torus(48, 24);
+  planar::DualizeOptions o;
+  o.repair_rounds = 2;
+  o.repair_star_margin = 0;
+  const auto r = planar::dualize(torus, o, Progress::none());
+  ASSERT_TRUE(r.success) << r.status;
+  ASSERT_EQ(r.repair.size(), 2u);
+  EXPECT_FALSE(r.repair[0].kept);
+  EXPECT_GT(r.repair[1].region_faces, r.repair[0].region_faces);
+  EXPECT_EQ(r.non_simple_faces, 0);
+  EXPECT_EQ(r.self_intersecting_pairs, 0);
+}
+
 // The default torus's dual has bow-ties in its inner ring: without the repair the command exits
 // 1 naming them and writes nothing; --allow-self-intersections accepts them and says how many;
 // the default repair (star-shape rows) removes them.
