@@ -340,6 +340,7 @@ json dualize_options_json(const DualizeCli& c, const planar::DualizeOptions& o) 
                    {"repair_normals", o.repair_normals},
                    {"repair_growth", o.repair_growth},
                    {"repair_rings", o.repair_rings},
+                   {"repair_warm_start", o.repair_warm_start},
                    {"allow_self_intersections", c.allow_self_intersections},
                    {"boundary", "closed by boundary-edge points and corner points (docs/planar.md)"}});
   if (o.method == planar::DualMethod::Vtpi) opts["solver"] = c.solver.to_json();
@@ -493,6 +494,8 @@ void register_dualize(CLI::App& app) {
   positive("--repair-growth", c->o.repair_growth, "Factor on the local weights per repair round");
   non_negative("--repair-rings", c->o.repair_rings,
                "Rings of input vertices around an offending dual face whose weights are raised");
+  sub->add_flag("!--repair-cold", c->o.repair_warm_start,
+                "Repair re-solves without the last solve's multipliers (cold Ipopt start)");
   sub->add_flag("--allow-self-intersections", c->allow_self_intersections,
                 "Accept non-simple and intersecting dual faces knowingly (exit 0, counted in the summary)");
   sub->add_option("--ply", c->ply, "Also write a PLY with per-face planarity");

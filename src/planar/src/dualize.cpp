@@ -344,7 +344,8 @@ void solve_with_retries(const VtpiSetup& s, const SolverOptions& solver, Dualize
 /// (coincident corners: anchor.off, 51 of the 61 repaired faces still not simple at margin 0).
 /// Rows touching a boundary corner point (which sits at the vertex) are left out.
 std::shared_ptr<detail::StarFaceConstraints> star_rows(const VtpiSetup& s, const std::vector<char>& faces,
-                                                       double margin) {
+                                                       double margin, std::vector<std::pair<int, int>>& keys) {
+  keys.clear();
   std::vector<detail::StarFaceConstraints::Row> rows;
   const int first_corner = static_cast<int>(s.d.face_points + s.d.edge_points);
   for (int i = 0; i < s.l.planes; ++i) {
@@ -364,6 +365,7 @@ std::shared_ptr<detail::StarFaceConstraints> star_rows(const VtpiSetup& s, const
       if (g > 0) positive += g, ++n_positive;
       magnitude += std::abs(g);
       rows.push_back(r);
+      keys.push_back({r.a, r.b});
     }
     const std::size_t n = rows.size() - first;
     if (n == 0) continue;
@@ -404,6 +406,7 @@ void repair_self_intersections(const VtpiSetup& s, const SolverOptions& solver,
   // the region grows by them, else a round that moved the defects elsewhere is re-solved with
   // the same region (bob.ply: 1 bow-tie / 0 pairs kept, then 2 / 6 in every later round).
   FabricationReport current_fab = res.fabrication;
+  std::map<std::pair<int, int>, double> star_lambda;  // of the last re-solve, by (x_a, x_b)
   double factor = 1;
   for (int round = 1; round <= o.repair_rounds; ++round, factor *= o.repair_growth) {
     const std::vector<int> bad = offending_faces(current_fab);
@@ -422,13 +425,26 @@ void repair_self_intersections(const VtpiSetup& s, const SolverOptions& solver,
              "round " + std::to_string(round) + ": " + std::to_string(bad.size()) +
                  " offending dual faces, " + std::to_string(rr.region_faces) + " faces constrained");
     Problem prob = build_problem(s, w, &current.x);
-    // Margin 0 lets a repaired face end on the bound (a degenerate fan triangle, not simple);
-    // later rounds start from that feasible iterate and ask for a little more.
+    const int base_rows = prob.constraint_rows();
+    // Later rounds start from the last round's feasible iterate and ask for a little more.
+    std::vector<std::pair<int, int>> keys;
     if (o.repair_star)
-      prob.add_constraint(star_rows(s, raised, o.repair_star_margin + o.repair_star_step * (round - 1)));
+      prob.add_constraint(star_rows(s, raised, o.repair_star_margin + o.repair_star_step * (round - 1), keys));
     res.seconds_setup += setup_clock.seconds();
     SolverOptions repair_solver = solver;  // inequality rows: Ipopt (the SQP has equalities only)
     repair_solver.method = SolverMethod::Ipopt;
+    if (o.repair_warm_start && current.lambda.size() >= static_cast<std::size_t>(base_rows)) {
+      repair_solver.warm_lambda.assign(prob.constraint_rows(), 0.0);
+      std::copy(current.lambda.begin(), current.lambda.begin() + base_rows, repair_solver.warm_lambda.begin());
+      for (std::size_t k = 0; k < keys.size(); ++k) {
+        const auto it = star_lambda.find(keys[k]);
+        if (it != star_lambda.end()) repair_solver.warm_lambda[base_rows + k] = it->second;
+      }
+      repair_solver.default_ipopt_option("mu_init", "1e-6");
+      repair_solver.default_ipopt_option("warm_start_bound_push", "1e-6");
+      repair_solver.default_ipopt_option("warm_start_slack_bound_push", "1e-6");
+      repair_solver.default_ipopt_option("warm_start_mult_bound_push", "1e-6");
+    }
     const SolveResult sr = solve(prob, repair_solver, progress);
     setup_clock.restart();
     ++res.solves;
@@ -442,6 +458,9 @@ void repair_self_intersections(const VtpiSetup& s, const SolverOptions& solver,
       break;  // the last good iterate stays the result
     }
     current = sr;
+    star_lambda.clear();
+    if (sr.lambda.size() == static_cast<std::size_t>(base_rows) + keys.size())
+      for (std::size_t k = 0; k < keys.size(); ++k) star_lambda[keys[k]] = sr.lambda[base_rows + k];
     PolyMesh m = output_mesh(s.d, points_of(sr, s.l), norm);
     FabricationReport f = verify_dual(m, o.planarity_tolerance, kListAll);
     rr.non_simple_after = condition_count(f, "simple_faces");

@@ -82,6 +82,8 @@ struct DualizeOptions {
   double repair_normals = 0.0;
   double repair_growth = 4.0;
   int repair_rings = 0;
+  /// Start each re-solve from the last one's multipliers (Ipopt warm start, mu_init 1e-6).
+  bool repair_warm_start = true;
   /// The SQP with the condensed KKT solver by default (Ipopt where it does not apply, e.g. with
   /// E_fair, or if it fails or stalls): 6.5-24x faster than Ipopt on the duals of triangle meshes
   /// (docs/planar.md, Performance). Not the points-only Newton path (facet/vtpi/newton.h): on duals it is slower
