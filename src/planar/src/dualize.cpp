@@ -491,6 +491,7 @@ std::vector<double> ring_spread_degrees(const PolyMesh& mesh, const std::vector<
   return out;
 }
 
+/// The offending faces of `f` by their vertex's 1-ring (DualizeResult::OffendingByRing).
 DualizeResult::OffendingByRing classify_offending(const PolyMesh& mesh, const std::vector<Vec3>& vn,
                                                   const FabricationReport& f) {
   DualizeResult::OffendingByRing out;
