@@ -288,10 +288,34 @@ json dualize_fabrication_json(const planar::DualizeResult& r) {
                       {"iterations", x.iterations}, {"status", x.status},
                       {"non_simple_faces_after", x.non_simple_after},
                       {"self_intersecting_pairs_after", x.pairs_after}, {"kept", x.kept}});
+  const auto& by = r.offending_by_ring;
   j["repair"] = {{"rounds", rounds},
                  {"non_simple_faces_before", r.non_simple_before},
-                 {"self_intersecting_pairs_before", r.pairs_before}};
+                 {"self_intersecting_pairs_before", r.pairs_before},
+                 {"offending_by_ring", {{"flat", by.flat}, {"crease", by.crease}, {"smooth", by.smooth},
+                                        {"flat_degrees", planar::DualizeResult::kFlatRingDegrees},
+                                        {"crease_degrees", planar::DualizeResult::kCreaseRingDegrees}}}};
   return j;
+}
+
+/// "; offending faces by their vertex's 1-ring: 12 flat (...: 4, 9, ...), ..." for the error.
+std::string offending_by_ring_text(const planar::DualizeResult& r) {
+  const auto& by = r.offending_by_ring;
+  auto ids = [](const std::vector<long>& v) {
+    std::string s;
+    for (std::size_t k = 0; k < std::min<std::size_t>(v.size(), 6); ++k) s += (k ? ", " : ": ") + std::to_string(v[k]);
+    return v.size() > 6 ? s + ", ..." : s;
+  };
+  char flat[160], crease[160];
+  std::snprintf(flat, sizeof flat,
+                " flat (every face normal within %g deg of the vertex normal: the neighbouring "
+                "tangent planes nearly coincide and do not fix the dual corners)",
+                planar::DualizeResult::kFlatRingDegrees);
+  std::snprintf(crease, sizeof crease, " at a crease (a face normal more than %g deg off)",
+                planar::DualizeResult::kCreaseRingDegrees);
+  return "; offending dual faces by their input vertex's 1-ring: " + std::to_string(by.flat.size()) + flat +
+         ids(by.flat) + "; " + std::to_string(by.crease.size()) + crease + ids(by.crease) + "; " +
+         std::to_string(by.smooth.size()) + " smooth" + ids(by.smooth);
 }
 
 /// Marks the defects the user accepted with --allow-self-intersections.
@@ -311,10 +335,12 @@ json dualize_options_json(const DualizeCli& c, const planar::DualizeOptions& o) 
                    {"count_self_intersections", o.count_self_intersections},
                    {"repair_rounds", o.repair_rounds},
                    {"repair_star_margin", o.repair_star_margin},
+                   {"repair_star_step", o.repair_star_step},
                    {"repair_fairing", o.repair_fairing},
                    {"repair_normals", o.repair_normals},
                    {"repair_growth", o.repair_growth},
                    {"repair_rings", o.repair_rings},
+                   {"repair_warm_start", o.repair_warm_start},
                    {"allow_self_intersections", c.allow_self_intersections},
                    {"boundary", "closed by boundary-edge points and corner points (docs/planar.md)"}});
   if (o.method == planar::DualMethod::Vtpi) opts["solver"] = c.solver.to_json();
@@ -368,7 +394,8 @@ int run_dualize(DualizeCli& c, json& report) {
                               [&](const fs::path& p) { write_mesh(p, r.mesh, wo); }, report,
                               "dualize: " + r.fabrication.summary() + " (after " +
                                   std::to_string(r.repair.size()) +
-                                  " repair rounds; --allow-self-intersections accepts them)");
+                                  " repair rounds; --allow-self-intersections accepts them)" +
+                                  offending_by_ring_text(r));
   clock.restart();
   progress("write", -1, c.output);
   write_mesh(c.output, r.mesh, wo);
@@ -458,6 +485,8 @@ void register_dualize(CLI::App& app) {
                "Re-solves with E_fair/E_norm raised around non-simple or intersecting dual faces (0: off)");
   non_negative("--repair-star-margin", c->o.repair_star_margin,
                "Repair: each fan triangle of a repaired face keeps at least this fraction of its preferred area");
+  non_negative("--repair-star-step", c->o.repair_star_step,
+               "Repair: star margin added per round after the first");
   non_negative("--repair-fairing", c->o.repair_fairing,
                "Local E_fair weight added in the first repair round (x --repair-growth per round)");
   non_negative("--repair-normals", c->o.repair_normals,
@@ -465,6 +494,8 @@ void register_dualize(CLI::App& app) {
   positive("--repair-growth", c->o.repair_growth, "Factor on the local weights per repair round");
   non_negative("--repair-rings", c->o.repair_rings,
                "Rings of input vertices around an offending dual face whose weights are raised");
+  sub->add_flag("!--repair-cold", c->o.repair_warm_start,
+                "Repair re-solves without the last solve's multipliers (cold Ipopt start)");
   sub->add_flag("--allow-self-intersections", c->allow_self_intersections,
                 "Accept non-simple and intersecting dual faces knowingly (exit 0, counted in the summary)");
   sub->add_option("--ply", c->ply, "Also write a PLY with per-face planarity");

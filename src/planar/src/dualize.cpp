@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -262,6 +263,20 @@ std::vector<int> offending_faces(const FabricationReport& f) {
   return {out.begin(), out.end()};
 }
 
+/// verify_dual() listing every failing element: the repair region must hold all offending faces,
+/// not the first 100 the report lists (anchor.off: 130 bow-ties, 365 pairs).
+constexpr std::size_t kListAll = std::numeric_limits<std::size_t>::max() / 4;
+
+/// `f` with at most `max_listed` elements per condition (pairs: 2 ids each), as verify_dual()
+/// lists them by default.
+FabricationReport listed(FabricationReport f, std::size_t max_listed) {
+  for (auto& c : f.conditions) {
+    const std::size_t keep = max_listed * (c.element_kind == "face_pair" ? 2 : 1);
+    if (c.elements.size() > keep) c.elements.resize(keep);
+  }
+  return f;
+}
+
 long defect_count(const FabricationReport& f) {
   long n = 0;
   for (const auto& c : f.conditions)
@@ -322,15 +337,23 @@ void solve_with_retries(const VtpiSetup& s, const SolverOptions& solver, Dualize
 }
 
 /// Star-shape rows (detail::StarFaceConstraints) for the dual faces `faces`: centre the input
-/// vertex, direction its normal, lower bound `margin` times the row's value at the preferred
-/// positions. Rows touching a boundary corner point (which sits at the vertex) are left out.
+/// vertex, direction its normal, lower bound `margin` times the face's mean fan-triangle value at
+/// the preferred positions (the mean of the positive values; of the magnitudes if none is
+/// positive). A per-face bound, not per row: at a sharp crease a fan triangle of the preferred
+/// positions can be flat or negative, and a zero bound lets the solve collapse that dual edge
+/// (coincident corners: anchor.off, 51 of the 61 repaired faces still not simple at margin 0).
+/// Rows touching a boundary corner point (which sits at the vertex) are left out.
 std::shared_ptr<detail::StarFaceConstraints> star_rows(const VtpiSetup& s, const std::vector<char>& faces,
-                                                       double margin) {
+                                                       double margin, std::vector<std::pair<int, int>>& keys) {
+  keys.clear();
   std::vector<detail::StarFaceConstraints::Row> rows;
   const int first_corner = static_cast<int>(s.d.face_points + s.d.edge_points);
   for (int i = 0; i < s.l.planes; ++i) {
     if (!faces[i]) continue;
     const auto& cyc = s.d.faces[i];
+    const std::size_t first = rows.size();
+    double positive = 0, magnitude = 0;
+    int n_positive = 0;
     for (std::size_t k = 0; k < cyc.size(); ++k) {
       detail::StarFaceConstraints::Row r;
       r.a = cyc[k], r.b = cyc[(k + 1) % cyc.size()];
@@ -338,9 +361,16 @@ std::shared_ptr<detail::StarFaceConstraints> star_rows(const VtpiSetup& s, const
       r.centre = arr(s.p[i]);
       r.direction = arr(s.vn[i]);
       const Vec3 pa = s.d.preferred[r.a] - s.p[i], pb = s.d.preferred[r.b] - s.p[i];
-      r.lower = margin * std::max(0.0, s.vn[i].dot(pa.cross(pb)));
+      const double g = s.vn[i].dot(pa.cross(pb));
+      if (g > 0) positive += g, ++n_positive;
+      magnitude += std::abs(g);
       rows.push_back(r);
+      keys.push_back({r.a, r.b});
     }
+    const std::size_t n = rows.size() - first;
+    if (n == 0) continue;
+    const double scale = n_positive > 0 ? positive / n_positive : magnitude / static_cast<double>(n);
+    for (std::size_t r = first; r < rows.size(); ++r) rows[r].lower = margin * scale;
   }
   return std::make_shared<detail::StarFaceConstraints>(s.l, std::move(rows));
 }
@@ -372,9 +402,14 @@ void repair_self_intersections(const VtpiSetup& s, const SolverOptions& solver,
   w.local_norm.assign(s.l.planes, 0.0);
   std::vector<char> raised(s.l.planes, 0);  // faces in the repair region (cumulative)
   SolveResult current = res.solve;
+  // The defects of the iterate the next round starts from (the last re-solve's, kept or not):
+  // the region grows by them, else a round that moved the defects elsewhere is re-solved with
+  // the same region (bob.ply: 1 bow-tie / 0 pairs kept, then 2 / 6 in every later round).
+  FabricationReport current_fab = res.fabrication;
+  std::map<std::pair<int, int>, double> star_lambda;  // of the last re-solve, by (x_a, x_b)
   double factor = 1;
   for (int round = 1; round <= o.repair_rounds; ++round, factor *= o.repair_growth) {
-    const std::vector<int> bad = offending_faces(res.fabrication);
+    const std::vector<int> bad = offending_faces(current_fab);
     if (bad.empty()) break;
     DualizeResult::RepairRound rr;
     rr.faces = static_cast<long>(bad.size());
@@ -390,13 +425,26 @@ void repair_self_intersections(const VtpiSetup& s, const SolverOptions& solver,
              "round " + std::to_string(round) + ": " + std::to_string(bad.size()) +
                  " offending dual faces, " + std::to_string(rr.region_faces) + " faces constrained");
     Problem prob = build_problem(s, w, &current.x);
-    // Margin 0 lets a repaired face end on the bound (a degenerate fan triangle, not simple);
-    // later rounds start from that feasible iterate and ask for a little more.
+    const int base_rows = prob.constraint_rows();
+    // Later rounds start from the last round's feasible iterate and ask for a little more.
+    std::vector<std::pair<int, int>> keys;
     if (o.repair_star)
-      prob.add_constraint(star_rows(s, raised, o.repair_star_margin + o.repair_star_step * (round - 1)));
+      prob.add_constraint(star_rows(s, raised, o.repair_star_margin + o.repair_star_step * (round - 1), keys));
     res.seconds_setup += setup_clock.seconds();
     SolverOptions repair_solver = solver;  // inequality rows: Ipopt (the SQP has equalities only)
     repair_solver.method = SolverMethod::Ipopt;
+    if (o.repair_warm_start && current.lambda.size() >= static_cast<std::size_t>(base_rows)) {
+      repair_solver.warm_lambda.assign(prob.constraint_rows(), 0.0);
+      std::copy(current.lambda.begin(), current.lambda.begin() + base_rows, repair_solver.warm_lambda.begin());
+      for (std::size_t k = 0; k < keys.size(); ++k) {
+        const auto it = star_lambda.find(keys[k]);
+        if (it != star_lambda.end()) repair_solver.warm_lambda[base_rows + k] = it->second;
+      }
+      repair_solver.default_ipopt_option("mu_init", "1e-6");
+      repair_solver.default_ipopt_option("warm_start_bound_push", "1e-6");
+      repair_solver.default_ipopt_option("warm_start_slack_bound_push", "1e-6");
+      repair_solver.default_ipopt_option("warm_start_mult_bound_push", "1e-6");
+    }
     const SolveResult sr = solve(prob, repair_solver, progress);
     setup_clock.restart();
     ++res.solves;
@@ -410,10 +458,14 @@ void repair_self_intersections(const VtpiSetup& s, const SolverOptions& solver,
       break;  // the last good iterate stays the result
     }
     current = sr;
+    star_lambda.clear();
+    if (sr.lambda.size() == static_cast<std::size_t>(base_rows) + keys.size())
+      for (std::size_t k = 0; k < keys.size(); ++k) star_lambda[keys[k]] = sr.lambda[base_rows + k];
     PolyMesh m = output_mesh(s.d, points_of(sr, s.l), norm);
-    FabricationReport f = verify_dual(m, o.planarity_tolerance);
+    FabricationReport f = verify_dual(m, o.planarity_tolerance, kListAll);
     rr.non_simple_after = condition_count(f, "simple_faces");
     rr.pairs_after = condition_count(f, "no_self_intersections");
+    current_fab = f;
     if (defect_count(f) < defect_count(res.fabrication)) {
       rr.kept = true;
       res.solve = sr;
@@ -423,6 +475,35 @@ void repair_self_intersections(const VtpiSetup& s, const SolverOptions& solver,
     }
     res.repair.push_back(rr);
   }
+}
+
+/// The largest angle (degrees) between a face normal of each input vertex's 1-ring and the
+/// vertex normal `vn`.
+std::vector<double> ring_spread_degrees(const PolyMesh& mesh, const std::vector<Vec3>& vn) {
+  std::vector<double> out(mesh.n_vertices(), 0.0);
+  for (auto v : mesh.vertices())
+    for (auto f : mesh.vf_range(v)) {
+      const Vec3 n = newell_normal(face_corners(mesh, f));
+      if (n.squaredNorm() == 0) continue;
+      const double c = std::clamp(n.dot(vn[v.idx()]), -1.0, 1.0);
+      out[v.idx()] = std::max(out[v.idx()], std::acos(c) * 180.0 / M_PI);
+    }
+  return out;
+}
+
+/// The offending faces of `f` by their vertex's 1-ring (DualizeResult::OffendingByRing).
+DualizeResult::OffendingByRing classify_offending(const PolyMesh& mesh, const std::vector<Vec3>& vn,
+                                                  const FabricationReport& f) {
+  DualizeResult::OffendingByRing out;
+  const std::vector<double> spread = ring_spread_degrees(mesh, vn);
+  for (int i : offending_faces(f)) {
+    const double s = spread[i];
+    (s <= DualizeResult::kFlatRingDegrees    ? out.flat
+     : s > DualizeResult::kCreaseRingDegrees ? out.crease
+                                             : out.smooth)
+        .push_back(i);
+  }
+  return out;
 }
 
 }  // namespace
@@ -482,7 +563,7 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
   if (o.count_self_intersections) {
     progress("self-intersections", -1, "CGAL, exact predicates");
     Stopwatch w;
-    res.fabrication = verify_dual(res.mesh, o.planarity_tolerance);
+    res.fabrication = verify_dual(res.mesh, o.planarity_tolerance, kListAll);
     res.non_simple_before = condition_count(res.fabrication, "simple_faces");
     res.pairs_before = condition_count(res.fabrication, "no_self_intersections");
     res.seconds_self_intersections = w.seconds();
@@ -490,6 +571,8 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
       repair_self_intersections(*setup, solver, norm, res, progress, setup_clock);
     res.non_simple_faces = condition_count(res.fabrication, "simple_faces");
     res.self_intersecting_pairs = condition_count(res.fabrication, "no_self_intersections");
+    res.offending_by_ring = classify_offending(mesh, vn, res.fabrication);
+    res.fabrication = listed(std::move(res.fabrication), 100);
   }
   res.after = planarity(res.mesh);
   res.face_planarity = face_polygon_planarity(res.mesh);
