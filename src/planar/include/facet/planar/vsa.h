@@ -51,8 +51,9 @@ struct VsaOptions {
   /// Negative: no guarding, every non-simple panel's region is split at once.
   double repair_margin = 0.1;
   /// The repair's remedy before guarding (ours): a non-simple panel whose shortest edge is below
-  /// this fraction of its median edge has that edge's two corners merged into one (four regions
-  /// meet there). 0: never.
+  /// this fraction of its median edge has that edge's two corners merged into one (corners that
+  /// came together or close: four regions want to meet there). 0.2 against 0.02: closed animals
+  /// defect-free in 9 of 12 (K = 20 / 60 / 200) against 6 (docs/planar.md). 0: never.
   double repair_collapse = 0.2;
   /// Iteration cap of each repair re-solve (the first solve has the solver's own). A guarded
   /// re-solve that fails is given up: guarding stops and the regions it was for are split.
