@@ -208,7 +208,7 @@ void bind_panel(py::module_& m) {
       [](const Mesh& mesh, const py::object& b1, const py::object& faces, const std::string& mode,
          const py::object& plane, int plane_type, const py::object& start, double alpha, int max_depth,
          int branching, int fill_budget, double repair_radius, int repair_radius_steps, double repair_band,
-         double repair_shuffle, double repair_lead, std::uint64_t seed, const py::object& cut_plane,
+         int repair_tabu, double repair_shuffle, double repair_lead, std::uint64_t seed, const py::object& cut_plane,
          const py::object& component, bool fill_holes, bool cut_seams, double time_limit, bool check,
          int threads, const py::object& progress) {
         zome_panel::PanelOptions p;
@@ -222,6 +222,7 @@ void bind_panel(py::module_& m) {
         p.repair_radius = repair_radius;
         p.repair_radius_steps = repair_radius_steps;
         p.repair_band = repair_band;
+        p.repair_tabu = repair_tabu;
         p.repair_shuffle = repair_shuffle;
         p.repair_lead = repair_lead;
         p.seed = seed;
@@ -260,6 +261,7 @@ void bind_panel(py::module_& m) {
       py::arg("alpha") = d.alpha, py::arg("max_depth") = d.max_depth, py::arg("branching") = d.branching,
       py::arg("fill_budget") = d.fill_budget, py::arg("repair_radius") = d.repair_radius,
       py::arg("repair_radius_steps") = d.repair_radius_steps, py::arg("repair_band") = d.repair_band,
+      py::arg("repair_tabu") = d.repair_tabu,
       py::arg("repair_shuffle") = d.repair_shuffle, py::arg("repair_lead") = d.repair_lead, py::arg("seed") = d.seed,
       py::arg("cut_plane") = py::none(), py::arg("component") = py::none(), py::arg("fill_holes") = false,
       py::arg("cut_seams") = false, py::arg("time_limit") = d.time_limit, py::arg("check") = true,

@@ -146,6 +146,33 @@ TEST(DeadlockRepair, KeepsTheLargerSideOfACutAndRestoresAnEarlierZ) {
   EXPECT_EQ(g.front().size(), 12u);
 }
 
+TEST(DeadlockRepair, TabuRingsGrowByOnePanelRingAroundTheSegment) {
+  // A 5 x 5 grid of squares; the tabu set of a repair (Section 10.2, a repeated deadlock in a
+  // place) around the centre square's corner node: ring 0 the 4 squares at the node, ring 1
+  // the 4 x 4 block around them, ring 2 the whole grid.
+  Flat f;
+  Grower g(f.mesh, f.proj, f.field, f.frame, f.options);
+  const ZVec x = ZVec(zome::ZNumber(2, 0), zome::ZNumber(), zome::ZNumber());
+  const ZVec y = ZVec(zome::ZNumber(), zome::ZNumber(2, 0), zome::ZNumber());
+  std::vector<PlacedPanel> grid;
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j) grid.push_back(square(g, x * i + y * j));
+  g.restore(grid);
+  ASSERT_EQ(g.face_count(), 25);
+  const int node = g.node(ZVec());  // corner of the squares at (-1..0) x (-1..0)
+  EXPECT_EQ(g.panels_around({node}, 0).size(), 4u);
+  EXPECT_EQ(g.panels_around({node}, 1).size(), 16u);
+  EXPECT_EQ(g.panels_around({node}, 2).size(), 25u);
+  // Ring 1 of a two-node segment along the x axis: the squares within one square of it.
+  EXPECT_EQ(g.panels_around({node, g.node(x)}, 0).size(), 6u);
+  EXPECT_EQ(g.panels_around({node, g.node(x)}, 1).size(), 20u);
+  for (const PlacedPanel& p : g.panels_around({node}, 1)) g.forbid(p);
+  EXPECT_EQ(g.forbidden_count(), 16);
+  int forbidden = 0;
+  for (const PlacedPanel& p : grid) forbidden += g.forbidden(p);
+  EXPECT_EQ(forbidden, 16);
+}
+
 TEST(OptFill, NoFillingWithinTooSmallDepth) {
   Flat f;
   f.options.max_depth = 1;

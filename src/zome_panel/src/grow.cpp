@@ -67,6 +67,7 @@ void validate(const PanelOptions& o) {
   if (o.time_limit < 0) throw InputError("zome panel: --time-limit must be >= 0");
   if (!(o.repair_radius > 0)) throw InputError("zome panel: --repair-radius must be > 0");
   if (o.repair_radius_steps < 1) throw InputError("zome panel: --repair-radius-steps must be >= 1");
+  if (o.repair_tabu < 0) throw InputError("zome panel: --repair-tabu must be >= 0");
   if (!(o.repair_band >= 0)) throw InputError("zome panel: --repair-band must be >= 0");
   if (!(o.repair_shuffle >= 0)) throw InputError("zome panel: --repair-shuffle must be >= 0");
   if (!std::isfinite(o.repair_lead)) throw InputError("zome panel: --repair-lead must be a number");
@@ -239,13 +240,11 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
     return false;
   }
   // The panels at the non-fillable segment made the dead end: they may not be placed again,
-  // so the re-fill grows a different configuration (growth is deterministic otherwise).
-  for (const PlacedPanel& q : g.faces())
-    for (int a = 0; a < q.sides; ++a)
-      if (std::find(around.begin(), around.end(), q.nodes[a]) != around.end()) {
-        g.forbid(q);
-        break;
-      }
+  // so the re-fill grows a different configuration (growth is deterministic otherwise). A
+  // repeated repair in this place forbids one more ring of panels around the segment for each
+  // of its first repair_tabu repeats, and keeps the radius of the repair before.
+  const int rings = std::min(k - 1, o.repair_tabu);
+  for (const PlacedPanel& q : g.panels_around(around, rings)) g.forbid(q);
   // Optionally the repair stays at the front: the radius grows with k only up to
   // repair_radius_steps, and with repair_band > 0 panels wholly behind the segment's earliest
   // node by more than k x repair_band panel depths (the spread of G over the panels at the
@@ -256,14 +255,16 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
     for (int u : around) g_min = std::min(g_min, g.arrival_time(u));
     g_floor = g_min - k * o.repair_band * g.arrival_span(around);
   }
-  const double radius = std::min(k, o.repair_radius_steps) * o.repair_radius * longest;
+  const int steps = std::max(1, k - o.repair_tabu);
+  const double radius = std::min(steps, o.repair_radius_steps) * o.repair_radius * longest;
   places.refill(p, radius + longest, g.arrival_span(around), std::uint64_t(out.fixes + 1));
   const int before = g.face_count();
   const int removed = g.remove_around(around, radius, g_floor);
   out.fixes += 1;
   std::ostringstream s;
   s << "deadlock repaired (" << out.fixes << " fixes): repair " << k << " here, radius "
-    << radius / longest << " b2, " << removed << " of " << before << " panels deleted";
+    << radius / longest << " b2, " << removed << " of " << before << " panels deleted, "
+    << g.forbidden_count() << " forbidden";
   note = s.str();
   if (g.face_count() == 0) {
     // Z is grown again from the first panel: the places' repair counts start over (else the

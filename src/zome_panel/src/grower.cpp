@@ -61,6 +61,30 @@ Grower::CostKey Grower::loop_key(int sides, const std::array<int, 4>& ids) {
 
 void Grower::forbid(const PlacedPanel& p) { forbidden_.insert(loop_key(p.sides, p.nodes)); }
 
+std::vector<PlacedPanel> Grower::panels_around(const std::vector<int>& around, int rings) const {
+  std::unordered_set<int> nodes(around.begin(), around.end());
+  std::vector<char> in(faces_.size(), 0);
+  for (int ring = 0; ring <= rings; ++ring) {
+    std::vector<int> added;
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      if (!faces_[f].alive || in[f]) continue;
+      const PlacedPanel& p = faces_[f].panel;
+      for (int i = 0; i < p.sides; ++i)
+        if (nodes.count(p.nodes[i])) {
+          in[f] = 1;
+          added.push_back(int(f));
+          break;
+        }
+    }
+    for (int f : added)
+      for (int i = 0; i < faces_[f].panel.sides; ++i) nodes.insert(faces_[f].panel.nodes[i]);
+  }
+  std::vector<PlacedPanel> out;
+  for (std::size_t f = 0; f < faces_.size(); ++f)
+    if (in[f]) out.push_back(faces_[f].panel);
+  return out;
+}
+
 double Grower::cost(int sides, const std::array<int, 4>& ids) {
   const CostKey key = loop_key(sides, ids);
   auto it = cost_cache_.find(key);

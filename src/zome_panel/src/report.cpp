@@ -73,6 +73,7 @@ json report_json(const PanelResult& r, const PanelOptions& p) {
                        {"repair_radius", p.repair_radius},
                        {"repair_radius_steps", p.repair_radius_steps},
                        {"repair_band", p.repair_band},
+                       {"repair_tabu", p.repair_tabu},
                        {"repair_shuffle", p.repair_shuffle},
                        {"repair_lead", p.repair_lead},
                        {"seed", p.seed},

@@ -81,6 +81,10 @@ class Grower {
   /// Deadlock repair: the panel (these corners, this orientation) may not be placed again, so
   /// that the re-fill cannot rebuild the configuration that ended in the deadlock.
   void forbid(const PlacedPanel& panel);
+  /// The panels of Z with a corner on `around` (rings = 0), and `rings` times more the panels
+  /// with a corner on one of those (the tabu rings of a repeated repair), in growing order.
+  std::vector<PlacedPanel> panels_around(const std::vector<int>& around, int rings) const;
+  bool forbidden(const PlacedPanel& panel) const { return forbidden_.count(loop_key(panel.sides, panel.nodes)) > 0; }
   int forbidden_count() const { return int(forbidden_.size()); }
 
   /// Symmetry mode (Section 10.3): panels stay in the closed half-space dot(z, normal) >= 0 of

@@ -59,6 +59,15 @@ struct PanelOptions {
   /// at the segment) below the segment's earliest arrival time are kept (0: none kept).
   int repair_radius_steps = 4;
   double repair_band = 0;
+  /// Tabu rings of a repeated repair (Section 10.2 leaves the choice of what to delete open):
+  /// every repair forbids the panels with a corner on the non-fillable segment (they may not be
+  /// placed again); the 2nd .. (repair_tabu + 1)-th repair in a place keeps the radius of the
+  /// one before and forbids one more ring of panels around the segment instead (ring j: the
+  /// panels with a corner on a panel of ring j - 1), so that the re-fill has to choose other
+  /// placements there before more is deleted. The k-th repair deletes within
+  /// max(1, k - repair_tabu) x repair_radius x b2 and forbids min(k - 1, repair_tabu) rings
+  /// beyond the segment's panels (0: the radius grows at every repair, one ring only).
+  int repair_tabu = 0;
   int max_repairs = 200;
   /// After a repair the re-fill is ordered differently near the failed place (Section 10.2
   /// re-grows in the same arrival-time order, which rebuilds the same front): front nodes within
