@@ -20,6 +20,24 @@ TEST(RepairPlaces, CountsPerPlaceAndStartsOverWithZ) {
   EXPECT_EQ(places.count(far), 1);
 }
 
+TEST(RepairStep, RepeatsForbidMoreRingsBeforeTheRadiusGrows) {
+  PanelOptions o;
+  o.repair_tabu = 0;  // the radius grows at every repair, the segment's panels only
+  for (int k = 1; k <= 4; ++k) {
+    EXPECT_EQ(repair_step(k, o).rings, 0);
+    EXPECT_EQ(repair_step(k, o).radius_steps, k);
+  }
+  o.repair_tabu = 2;  // repairs 2 and 3 in a place keep radius 1 and forbid one more ring each
+  const std::array<std::pair<int, int>, 5> expected{{{0, 1}, {1, 1}, {2, 1}, {2, 2}, {2, 3}}};
+  for (int k = 1; k <= 5; ++k) {
+    EXPECT_EQ(repair_step(k, o).rings, expected[k - 1].first) << k;
+    EXPECT_EQ(repair_step(k, o).radius_steps, expected[k - 1].second) << k;
+  }
+  o.repair_radius_steps = 2;  // caps the radius, not the rings
+  EXPECT_EQ(repair_step(5, o).radius_steps, 2);
+  EXPECT_EQ(repair_step(5, o).rings, 2);
+}
+
 TEST(RepairPlaces, PriorityIsArrivalTimeUnlessReordered) {
   const std::array<double, 3> c{0, 0, 0}, in{1, 0, 0}, out{5, 0, 0};
   RepairPlaces plain(1, 0, 0);

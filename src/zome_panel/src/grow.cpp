@@ -213,6 +213,13 @@ double RepairPlaces::priority(int id, const std::array<double, 3>& q, double G) 
   return key;
 }
 
+RepairStep repair_step(int k, const PanelOptions& o) {
+  RepairStep r;
+  r.rings = std::max(0, std::min(k - 1, o.repair_tabu));
+  r.radius_steps = std::min(std::max(1, k - o.repair_tabu), o.repair_radius_steps);
+  return r;
+}
+
 namespace {
 
 /// Deadlock repair (Section 10.2) of the non-fillable segment c around front node v: forbids
@@ -243,8 +250,8 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
   // so the re-fill grows a different configuration (growth is deterministic otherwise). A
   // repeated repair in this place forbids one more ring of panels around the segment for each
   // of its first repair_tabu repeats, and keeps the radius of the repair before.
-  const int rings = std::min(k - 1, o.repair_tabu);
-  for (const PlacedPanel& q : g.panels_around(around, rings)) g.forbid(q);
+  const RepairStep step = repair_step(k, o);
+  for (const PlacedPanel& q : g.panels_around(around, step.rings)) g.forbid(q);
   // Optionally the repair stays at the front: the radius grows with k only up to
   // repair_radius_steps, and with repair_band > 0 panels wholly behind the segment's earliest
   // node by more than k x repair_band panel depths (the spread of G over the panels at the
@@ -255,8 +262,7 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
     for (int u : around) g_min = std::min(g_min, g.arrival_time(u));
     g_floor = g_min - k * o.repair_band * g.arrival_span(around);
   }
-  const int steps = std::max(1, k - o.repair_tabu);
-  const double radius = std::min(steps, o.repair_radius_steps) * o.repair_radius * longest;
+  const double radius = step.radius_steps * o.repair_radius * longest;
   places.refill(p, radius + longest, g.arrival_span(around), std::uint64_t(out.fixes + 1));
   const int before = g.face_count();
   const int removed = g.remove_around(around, radius, g_floor);

@@ -65,6 +65,16 @@ class RepairPlaces {
   std::vector<Zone> zones_;
 };
 
+/// The k-th repair in a place (k >= 1; Section 10.2, "Repairing Deadlocks"): how many tabu
+/// rings of panels beyond those at the segment it forbids, min(k - 1, repair_tabu), and its
+/// deletion radius in units of repair_radius x b2, min(max(1, k - repair_tabu),
+/// repair_radius_steps): the first repair_tabu repeats keep the radius and forbid more.
+struct RepairStep {
+  int rings = 0;
+  int radius_steps = 1;
+};
+RepairStep repair_step(int k, const PanelOptions& o);
+
 struct GrowOutcome {
   PlacedPanel initial;
   bool stopped = false;
