@@ -124,7 +124,7 @@ void register_zome_panel(CLI::App& app) {
   sp->add_option("--repair-band", o->panel.repair_band,
                  "Deadlock repair: > 0 keeps the panels more than k x this panel depths behind the segment (default 0: none)");
   sp->add_option("--repair-tabu", o->panel.repair_tabu,
-                 "Deadlock repair: the 2nd .. (this + 1)-th repair in a place keeps the radius and forbids one more ring of panels around the segment (default 0)");
+                 "Deadlock repair: the 2nd .. (this + 1)-th repair in a place keeps the radius and forbids one more ring of panels around the segment (default 2; 0: the radius grows at every repair)");
   sp->add_option("--repair-shuffle", o->panel.repair_shuffle,
                  "Deadlock repair: the re-fill near the failed place is queued by G + u x this panel depths, u random (default 0: G)");
   sp->add_option("--repair-lead", o->panel.repair_lead,

@@ -281,9 +281,11 @@ are filled optimally (Algorithm 10.1) with panels of P (29 triangles, 118 quads,
   alpha (2/3): Cost = (1 - alpha) E_close + alpha E_orient (Section 10.4); max_depth (5):
       panels per segment filling; branching (24): panels tried per active strut; fill_budget
       (3000): recursion steps per segment filling; repair_radius (1): the k-th deadlock repair
-      in a place deletes the panels within min(k, repair_radius_steps) x this x b2
-      (repair_radius_steps 4); repair_band (0: off): panels more than k x this panel depths
-      behind the segment are kept; repair_shuffle, repair_lead (0: off) reorder the re-fill
+      in a place deletes the panels within min(max(1, k - repair_tabu), repair_radius_steps) x
+      this x b2 (repair_radius_steps 4); repair_tabu (2): the 2nd .. (this + 1)-th repair in a
+      place keeps the radius and forbids one more ring of panels around the segment (0: the
+      radius grows at every repair); repair_band (0: off): panels more than k x this panel
+      depths behind the segment are kept; repair_shuffle, repair_lead (0: off) reorder the re-fill
       near a failed place (random under seed, 1; the failed place first, last if negative);
       time_limit: seconds (0: none), then the
       largest valid partial paneling is returned (status "time_limit").

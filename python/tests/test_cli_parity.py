@@ -270,6 +270,11 @@ def test_zome_panel_symmetry_mode_and_bad_options():
     _, report = facet.zome.panel(mesh, faces=40, threads=1, repair_radius_steps=2, repair_band=0.5)
     assert report["options"]["repair_radius_steps"] == 2
     assert report["options"]["repair_band"] == 0.5
+    assert report["options"]["repair_tabu"] == 2  # the CLI's default
+    _, report = facet.zome.panel(mesh, faces=40, threads=1, repair_tabu=0)
+    assert report["options"]["repair_tabu"] == 0
+    with pytest.raises(facet.InputError, match="--repair-tabu"):
+        facet.zome.panel(mesh, faces=40, repair_tabu=-1)
     _, report = facet.zome.panel(mesh, faces=40, threads=1, repair_shuffle=1, repair_lead=-2, seed=7)
     assert (report["options"]["repair_shuffle"], report["options"]["repair_lead"], report["options"]["seed"]) == (1, -2, 7)
     with pytest.raises(facet.InputError, match="--repair-shuffle"):

@@ -194,6 +194,34 @@ INSTANTIATE_TEST_SUITE_P(Patches, CurvedPatch,
                            return n;
                          });
 
+TEST(ZomePanelRepair, TabuRingsBreakRepeatedDeadlocks) {
+  // patch-01 at 150 panels deadlocks repeatedly in the same places (Section 10.2, "Repairing
+  // Deadlocks"). A repeated repair that forbids another ring of panels around the segment
+  // before it deletes more (the default, --repair-tabu 2) completes with fewer repairs than
+  // widening the radius at every repair (--repair-tabu 0), which re-fills into the same dead
+  // end. The growing is deterministic without a time limit.
+  const auto in = patch("patch-01.off");
+  if (in.empty()) GTEST_SKIP() << "../shared/data/patches/patch-01.off not found";
+  TempDir tmp;
+  auto run = [&](const std::string& option) {
+    const auto out = tmp / "out.zome.json";
+    const auto rep = tmp / "report.json";
+    const auto r = run_cli("zome panel '" + in.string() + "' -o '" + out.string() + "' --faces 150 --threads 1 " +
+                           option + " --quiet --report '" + rep.string() + "'");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    if (option.empty()) expect_valid_paneling(out);
+    return read_json(rep);
+  };
+  const auto tabu = run("");
+  const auto widen = run("--repair-tabu 0");
+  EXPECT_EQ(tabu["options"]["repair_tabu"], 2);
+  EXPECT_EQ(tabu["status"], "complete");
+  EXPECT_EQ(tabu["result"]["growing"]["open_places"], 0);
+  const int fixes_widen = widen["result"]["growing"]["fixes"];
+  ASSERT_GT(fixes_widen, 2) << "patch-01 at 150 no longer deadlocks repeatedly";
+  EXPECT_LT(tabu["result"]["growing"]["fixes"].get<int>(), fixes_widen);
+}
+
 struct SymmetryCase {
   std::string patch, plane, extra;
   int type;

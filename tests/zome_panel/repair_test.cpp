@@ -33,6 +33,13 @@ TEST(RepairStep, RepeatsForbidMoreRingsBeforeTheRadiusGrows) {
     EXPECT_EQ(repair_step(k, o).rings, expected[k - 1].first) << k;
     EXPECT_EQ(repair_step(k, o).radius_steps, expected[k - 1].second) << k;
   }
+  // The tabu repeats do not count towards the places' limit: given up after 4 + 2 repairs.
+  EXPECT_FALSE(repair_step(6, o).give_up);
+  EXPECT_TRUE(repair_step(7, o).give_up);
+  o.repair_tabu = 0;
+  EXPECT_FALSE(repair_step(o.max_repairs_per_place, o).give_up);
+  EXPECT_TRUE(repair_step(o.max_repairs_per_place + 1, o).give_up);
+  o.repair_tabu = 2;
   o.repair_radius_steps = 2;  // caps the radius, not the rings
   EXPECT_EQ(repair_step(5, o).radius_steps, 2);
   EXPECT_EQ(repair_step(5, o).rings, 2);

@@ -217,6 +217,7 @@ RepairStep repair_step(int k, const PanelOptions& o) {
   RepairStep r;
   r.rings = std::max(0, std::min(k - 1, o.repair_tabu));
   r.radius_steps = std::min(std::max(1, k - o.repair_tabu), o.repair_radius_steps);
+  r.give_up = k > o.max_repairs_per_place + o.repair_tabu;
   return r;
 }
 
@@ -238,7 +239,8 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
     if (std::size_t(u) >= stuck.size()) stuck.resize(u + 1024, 0);
     stuck[u] = 1;
   };
-  if (k > o.max_repairs_per_place || out.fixes >= o.max_repairs) {
+  const RepairStep step = repair_step(k, o);
+  if (step.give_up || out.fixes >= o.max_repairs) {
     // Repairs exhausted here: the segment's inner nodes are left as a hole in Z (reported:
     // open places, covered area < 1) instead of being retried.
     for (int j = 1; j <= c.inner; ++j) give_up(around[std::size_t(j)]);
@@ -250,7 +252,6 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
   // so the re-fill grows a different configuration (growth is deterministic otherwise). A
   // repeated repair in this place forbids one more ring of panels around the segment for each
   // of its first repair_tabu repeats, and keeps the radius of the repair before.
-  const RepairStep step = repair_step(k, o);
   for (const PlacedPanel& q : g.panels_around(around, step.rings)) g.forbid(q);
   // Optionally the repair stays at the front: the radius grows with k only up to
   // repair_radius_steps, and with repair_band > 0 panels wholly behind the segment's earliest

@@ -68,10 +68,14 @@ class RepairPlaces {
 /// The k-th repair in a place (k >= 1; Section 10.2, "Repairing Deadlocks"): how many tabu
 /// rings of panels beyond those at the segment it forbids, min(k - 1, repair_tabu), and its
 /// deletion radius in units of repair_radius x b2, min(max(1, k - repair_tabu),
-/// repair_radius_steps): the first repair_tabu repeats keep the radius and forbid more.
+/// repair_radius_steps): the first repair_tabu repeats keep the radius and forbid more. They
+/// do not count towards max_repairs_per_place: the place is given up after
+/// max_repairs_per_place + repair_tabu repairs, when the radius has grown as far as without
+/// the tabu rings.
 struct RepairStep {
   int rings = 0;
   int radius_steps = 1;
+  bool give_up = false;
 };
 RepairStep repair_step(int k, const PanelOptions& o);
 

@@ -66,8 +66,9 @@ struct PanelOptions {
   /// panels with a corner on a panel of ring j - 1), so that the re-fill has to choose other
   /// placements there before more is deleted. The k-th repair deletes within
   /// max(1, k - repair_tabu) x repair_radius x b2 and forbids min(k - 1, repair_tabu) rings
-  /// beyond the segment's panels (0: the radius grows at every repair, one ring only).
-  int repair_tabu = 0;
+  /// beyond the segment's panels (0: the radius grows at every repair, one ring only; 2 is
+  /// the measured best, docs/zome_panel.md).
+  int repair_tabu = 2;
   int max_repairs = 200;
   /// After a repair the re-fill is ordered differently near the failed place (Section 10.2
   /// re-grows in the same arrival-time order, which rebuilds the same front): front nodes within
