@@ -67,6 +67,7 @@ void validate(const PanelOptions& o) {
   if (o.time_limit < 0) throw InputError("zome panel: --time-limit must be >= 0");
   if (!(o.repair_radius > 0)) throw InputError("zome panel: --repair-radius must be > 0");
   if (o.repair_radius_steps < 1) throw InputError("zome panel: --repair-radius-steps must be >= 1");
+  if (o.repair_tabu < 0) throw InputError("zome panel: --repair-tabu must be >= 0");
   if (!(o.repair_band >= 0)) throw InputError("zome panel: --repair-band must be >= 0");
   if (!(o.repair_shuffle >= 0)) throw InputError("zome panel: --repair-shuffle must be >= 0");
   if (!std::isfinite(o.repair_lead)) throw InputError("zome panel: --repair-lead must be a number");
@@ -212,6 +213,14 @@ double RepairPlaces::priority(int id, const std::array<double, 3>& q, double G) 
   return key;
 }
 
+RepairStep repair_step(int k, const PanelOptions& o) {
+  RepairStep r;
+  r.rings = std::max(0, std::min(k - 1, o.repair_tabu));
+  r.radius_steps = std::min(std::max(1, k - o.repair_tabu), o.repair_radius_steps);
+  r.give_up = k > o.max_repairs_per_place + o.repair_tabu;
+  return r;
+}
+
 namespace {
 
 /// Deadlock repair (Section 10.2) of the non-fillable segment c around front node v: forbids
@@ -230,7 +239,8 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
     if (std::size_t(u) >= stuck.size()) stuck.resize(u + 1024, 0);
     stuck[u] = 1;
   };
-  if (k > o.max_repairs_per_place || out.fixes >= o.max_repairs) {
+  const RepairStep step = repair_step(k, o);
+  if (step.give_up || out.fixes >= o.max_repairs) {
     // Repairs exhausted here: the segment's inner nodes are left as a hole in Z (reported:
     // open places, covered area < 1) instead of being retried.
     for (int j = 1; j <= c.inner; ++j) give_up(around[std::size_t(j)]);
@@ -239,13 +249,10 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
     return false;
   }
   // The panels at the non-fillable segment made the dead end: they may not be placed again,
-  // so the re-fill grows a different configuration (growth is deterministic otherwise).
-  for (const PlacedPanel& q : g.faces())
-    for (int a = 0; a < q.sides; ++a)
-      if (std::find(around.begin(), around.end(), q.nodes[a]) != around.end()) {
-        g.forbid(q);
-        break;
-      }
+  // so the re-fill grows a different configuration (growth is deterministic otherwise). A
+  // repeated repair in this place forbids one more ring of panels around the segment for each
+  // of its first repair_tabu repeats, and keeps the radius of the repair before.
+  for (const PlacedPanel& q : g.panels_around(around, step.rings)) g.forbid(q);
   // Optionally the repair stays at the front: the radius grows with k only up to
   // repair_radius_steps, and with repair_band > 0 panels wholly behind the segment's earliest
   // node by more than k x repair_band panel depths (the spread of G over the panels at the
@@ -256,14 +263,15 @@ bool repair_deadlock(Grower& g, const PanelOptions& o, const SegmentChoice& c, i
     for (int u : around) g_min = std::min(g_min, g.arrival_time(u));
     g_floor = g_min - k * o.repair_band * g.arrival_span(around);
   }
-  const double radius = std::min(k, o.repair_radius_steps) * o.repair_radius * longest;
+  const double radius = step.radius_steps * o.repair_radius * longest;
   places.refill(p, radius + longest, g.arrival_span(around), std::uint64_t(out.fixes + 1));
   const int before = g.face_count();
   const int removed = g.remove_around(around, radius, g_floor);
   out.fixes += 1;
   std::ostringstream s;
   s << "deadlock repaired (" << out.fixes << " fixes): repair " << k << " here, radius "
-    << radius / longest << " b2, " << removed << " of " << before << " panels deleted";
+    << radius / longest << " b2, " << removed << " of " << before << " panels deleted, "
+    << g.forbidden_count() << " forbidden";
   note = s.str();
   if (g.face_count() == 0) {
     // Z is grown again from the first panel: the places' repair counts start over (else the
