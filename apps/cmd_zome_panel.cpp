@@ -118,7 +118,7 @@ void register_zome_panel(CLI::App& app) {
   sp->add_option("--branching", o->panel.branching, "Lowest-cost panels tried per active strut (default 24)");
   sp->add_option("--fill-budget", o->panel.fill_budget, "Recursion steps per segment filling (default 3000)");
   sp->add_option("--repair-radius", o->panel.repair_radius,
-                 "Deadlock repair: the k-th repair in a place deletes within k x this x b2 (default 1)");
+                 "Deadlock repair: the k-th repair in a place deletes within max(1, k - tabu) x this x b2 (default 1)");
   sp->add_option("--repair-radius-steps", o->panel.repair_radius_steps,
                  "Deadlock repair: the radius stops growing after this many repairs in a place (default 4: never)");
   sp->add_option("--repair-band", o->panel.repair_band,

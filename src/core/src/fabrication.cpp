@@ -13,12 +13,19 @@ FabricationCondition& FabricationReport::add(std::string name, std::string descr
   c.name = std::move(name);
   c.description = std::move(description);
   c.element_kind = std::move(element_kind);
-  const std::size_t s = stride > 0 ? static_cast<std::size_t>(stride) : 1;
-  c.count = static_cast<long>(failing.size() / s);
-  const std::size_t keep = std::min(failing.size(), max_listed * s);
+  c.stride = stride > 0 ? stride : 1;
+  c.count = static_cast<long>(failing.size() / static_cast<std::size_t>(c.stride));
+  const std::size_t keep = std::min(failing.size(), max_listed * static_cast<std::size_t>(c.stride));
   c.elements.assign(failing.begin(), failing.begin() + static_cast<std::ptrdiff_t>(keep));
   conditions.push_back(std::move(c));
   return conditions.back();
+}
+
+void FabricationReport::limit_listed(std::size_t max_listed) {
+  for (auto& c : conditions) {
+    const std::size_t keep = max_listed * static_cast<std::size_t>(c.stride);
+    if (c.elements.size() > keep) c.elements.resize(keep);
+  }
 }
 
 bool FabricationReport::buildable() const { return blocking().empty(); }

@@ -267,16 +267,6 @@ std::vector<int> offending_faces(const FabricationReport& f) {
 /// not the first 100 the report lists (anchor.off: 130 bow-ties, 365 pairs).
 constexpr std::size_t kListAll = std::numeric_limits<std::size_t>::max() / 4;
 
-/// `f` with at most `max_listed` elements per condition (pairs: 2 ids each), as verify_dual()
-/// lists them by default.
-FabricationReport listed(FabricationReport f, std::size_t max_listed) {
-  for (auto& c : f.conditions) {
-    const std::size_t keep = max_listed * (c.element_kind == "face_pair" ? 2 : 1);
-    if (c.elements.size() > keep) c.elements.resize(keep);
-  }
-  return f;
-}
-
 long defect_count(const FabricationReport& f) {
   long n = 0;
   for (const auto& c : f.conditions)
@@ -572,7 +562,7 @@ DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& o, Progress& p
     res.non_simple_faces = condition_count(res.fabrication, "simple_faces");
     res.self_intersecting_pairs = condition_count(res.fabrication, "no_self_intersections");
     res.offending_by_ring = classify_offending(mesh, vn, res.fabrication);
-    res.fabrication = listed(std::move(res.fabrication), 100);
+    res.fabrication.limit_listed();  // as verify_dual() lists them by default
   }
   res.after = planarity(res.mesh);
   res.face_planarity = face_polygon_planarity(res.mesh);

@@ -15,6 +15,7 @@ struct FabricationCondition {
   std::string description;   ///< one line: what holds when the condition passes
   std::string element_kind;  ///< what `elements` index: "face", "face_pair", "node_pair", ...
   long count = 0;            ///< failing elements (0: the condition holds)
+  int stride = 1;            ///< ids per element in `elements` (2 for pairs)
   bool allowed = false;      ///< the user accepted this defect (`--allow-...`)
   /// The first failing elements (ids as written to the output; pairs as two consecutive ids).
   std::vector<long> elements;
@@ -25,9 +26,12 @@ struct FabricationReport {
   std::vector<FabricationCondition> conditions;
   /// Adds a condition from its failing elements (at most `max_listed` are kept; `count` is the
   /// full number). `stride` is 2 for pairs.
+  static constexpr std::size_t kListed = 100;
   FabricationCondition& add(std::string name, std::string description, std::string element_kind,
                             const std::vector<long>& failing, int stride = 1,
-                            std::size_t max_listed = 100);
+                            std::size_t max_listed = kListed);
+  /// Keeps at most `max_listed` elements per condition (the counts stay).
+  void limit_listed(std::size_t max_listed = kListed);
   /// Every condition holds or was allowed.
   bool buildable() const;
   /// Conditions that fail and were not allowed.

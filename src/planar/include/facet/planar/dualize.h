@@ -158,7 +158,7 @@ struct DualizeResult {
 /// face_pair). Face ids are the output face ids (= input vertex ids); each condition lists its
 /// first `max_listed` failing elements (`count` is always the full number).
 FabricationReport verify_dual(const PolyMesh& dual, double planarity_tolerance,
-                              std::size_t max_listed = 100);
+                              std::size_t max_listed = FabricationReport::kListed);
 
 DualizeResult dualize(const PolyMesh& mesh, const DualizeOptions& options, Progress& progress);
 
