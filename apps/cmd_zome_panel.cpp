@@ -125,6 +125,10 @@ void register_zome_panel(CLI::App& app) {
                  "Deadlock repair: > 0 keeps the panels more than k x this panel depths behind the segment (default 0: none)");
   sp->add_option("--repair-tabu", o->panel.repair_tabu,
                  "Deadlock repair: the 2nd .. (this + 1)-th repair in a place keeps the radius and forbids one more ring of panels around the segment (default 2; 0: the radius grows at every repair)");
+  sp->add_option("--max-repairs-per-place", o->panel.max_repairs_per_place,
+                 "Deadlock repair: a place is given up (left open) after this + --repair-tabu repairs (default 4)");
+  sp->add_option("--min-coverage", o->panel.min_coverage,
+                 "Status complete only if Z covers this fraction of the patch's area; else low_coverage (default 0.9)");
   sp->add_option("--repair-shuffle", o->panel.repair_shuffle,
                  "Deadlock repair: the re-fill near the failed place is queued by G + u x this panel depths, u random (default 0: G)");
   sp->add_option("--repair-lead", o->panel.repair_lead,

@@ -208,7 +208,7 @@ void bind_panel(py::module_& m) {
       [](const Mesh& mesh, const py::object& b1, const py::object& faces, const std::string& mode,
          const py::object& plane, int plane_type, const py::object& start, double alpha, int max_depth,
          int branching, int fill_budget, double repair_radius, int repair_radius_steps, double repair_band,
-         int repair_tabu, double repair_shuffle, double repair_lead, std::uint64_t seed, const py::object& cut_plane,
+         int repair_tabu, int max_repairs_per_place, double min_coverage, double repair_shuffle, double repair_lead, std::uint64_t seed, const py::object& cut_plane,
          const py::object& component, bool fill_holes, bool cut_seams, double time_limit, bool check,
          int threads, const py::object& progress) {
         zome_panel::PanelOptions p;
@@ -223,6 +223,8 @@ void bind_panel(py::module_& m) {
         p.repair_radius_steps = repair_radius_steps;
         p.repair_band = repair_band;
         p.repair_tabu = repair_tabu;
+        p.max_repairs_per_place = max_repairs_per_place;
+        p.min_coverage = min_coverage;
         p.repair_shuffle = repair_shuffle;
         p.repair_lead = repair_lead;
         p.seed = seed;
@@ -261,7 +263,8 @@ void bind_panel(py::module_& m) {
       py::arg("alpha") = d.alpha, py::arg("max_depth") = d.max_depth, py::arg("branching") = d.branching,
       py::arg("fill_budget") = d.fill_budget, py::arg("repair_radius") = d.repair_radius,
       py::arg("repair_radius_steps") = d.repair_radius_steps, py::arg("repair_band") = d.repair_band,
-      py::arg("repair_tabu") = d.repair_tabu,
+      py::arg("repair_tabu") = d.repair_tabu, py::arg("max_repairs_per_place") = d.max_repairs_per_place,
+      py::arg("min_coverage") = d.min_coverage,
       py::arg("repair_shuffle") = d.repair_shuffle, py::arg("repair_lead") = d.repair_lead, py::arg("seed") = d.seed,
       py::arg("cut_plane") = py::none(), py::arg("component") = py::none(), py::arg("fill_holes") = false,
       py::arg("cut_seams") = false, py::arg("time_limit") = d.time_limit, py::arg("check") = true,
@@ -284,7 +287,9 @@ are filled optimally (Algorithm 10.1) with panels of P (29 triangles, 118 quads,
       in a place deletes the panels within min(max(1, k - repair_tabu), repair_radius_steps) x
       this x b2 (repair_radius_steps 4); repair_tabu (2): the 2nd .. (this + 1)-th repair in a
       place keeps the radius and forbids one more ring of panels around the segment (0: the
-      radius grows at every repair); repair_band (0: off): panels more than k x this panel
+      radius grows at every repair); max_repairs_per_place (4): a place is given up (left
+      open) after this + repair_tabu repairs; min_coverage (0.9): the status is "complete" only
+      if Z covers this fraction of the patch's area, else "low_coverage"; repair_band (0: off): panels more than k x this panel
       depths behind the segment are kept; repair_shuffle, repair_lead (0: off) reorder the re-fill
       near a failed place (random under seed, 1; the failed place first, last if negative);
       time_limit: seconds (0: none), then the

@@ -275,6 +275,12 @@ def test_zome_panel_symmetry_mode_and_bad_options():
     assert report["options"]["repair_tabu"] == 0
     with pytest.raises(facet.InputError, match="--repair-tabu"):
         facet.zome.panel(mesh, faces=40, repair_tabu=-1)
+    assert (report["options"]["max_repairs_per_place"], report["options"]["min_coverage"]) == (4, 0.9)
+    _, report = facet.zome.panel(mesh, faces=40, threads=1, max_repairs_per_place=1, min_coverage=1.0)
+    assert report["options"]["max_repairs_per_place"] == 1
+    assert report["status"] == ("complete" if report["result"]["covered_area_fraction"] >= 1.0 else "low_coverage")
+    with pytest.raises(facet.InputError, match="--min-coverage"):
+        facet.zome.panel(mesh, faces=40, min_coverage=2)
     _, report = facet.zome.panel(mesh, faces=40, threads=1, repair_shuffle=1, repair_lead=-2, seed=7)
     assert (report["options"]["repair_shuffle"], report["options"]["repair_lead"], report["options"]["seed"]) == (1, -2, 7)
     with pytest.raises(facet.InputError, match="--repair-shuffle"):

@@ -1,6 +1,9 @@
 // The whole pipeline on a generated hemisphere, verified by the independent check.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "facet/core/errors.h"
 #include "facet/core/generators.h"
 #include "facet/zome/model.h"
 #include "facet/zome_panel/check.h"
@@ -26,6 +29,33 @@ TEST(PanelSurface, CoarseHemisphereIsAValidDiskPaneling) {
   EXPECT_TRUE(z.valid) << (z.issues.empty() ? "" : z.issues[0].message);
   EXPECT_TRUE(z.manifold);
   for (int t : r.face_panel_type) EXPECT_GE(t, 0);
+}
+
+TEST(PanelSurface, CompleteRequiresTheCoverage) {
+  // The front reaching the boundary of S everywhere is not enough: Z must cover min_coverage of
+  // S's area (hand_open at 400 panels with 2 repairs per place closed over the fingers and
+  // covered 47 %).
+  const PolyMesh m = generate::hypar(12);  // a coarse Z leaves S's corners uncovered
+  PanelOptions o;
+  o.target_faces = 20;
+  const PanelResult r = panel_surface(m, o);
+  ASSERT_EQ(r.status, "complete");
+  ASSERT_LT(r.stats.covered_area_fraction, 1.0);
+  o.min_coverage = std::nextafter(r.stats.covered_area_fraction, 2.0);
+  const PanelResult low = panel_surface(m, o);
+  EXPECT_EQ(low.stats.faces, r.stats.faces);  // the same growing
+  EXPECT_EQ(low.status, "low_coverage");
+  EXPECT_FALSE(low.complete);
+  o.min_coverage = 1.5;
+  EXPECT_THROW(panel_surface(m, o), InputError);
+}
+
+TEST(GrowthStatus, StopBeforeFrontBeforeCoverage) {
+  EXPECT_EQ(growth_status(true, true, 0, 1.0, 0.9), "time_limit");
+  EXPECT_EQ(growth_status(true, false, 3, 1.0, 0.9), "stopped");
+  EXPECT_EQ(growth_status(false, false, 3, 0.2, 0.9), "open_front");
+  EXPECT_EQ(growth_status(false, false, 0, 0.469, 0.9), "low_coverage");
+  EXPECT_EQ(growth_status(false, false, 0, 0.9, 0.9), "complete");
 }
 
 TEST(PanelSurface, TimeLimitGivesAValidPartialPaneling) {

@@ -68,6 +68,9 @@ void validate(const PanelOptions& o) {
   if (!(o.repair_radius > 0)) throw InputError("zome panel: --repair-radius must be > 0");
   if (o.repair_radius_steps < 1) throw InputError("zome panel: --repair-radius-steps must be >= 1");
   if (o.repair_tabu < 0) throw InputError("zome panel: --repair-tabu must be >= 0");
+  if (o.max_repairs_per_place < 0) throw InputError("zome panel: --max-repairs-per-place must be >= 0");
+  if (!(o.min_coverage >= 0 && o.min_coverage <= 1))
+    throw InputError("zome panel: --min-coverage must be in [0, 1]");
   if (!(o.repair_band >= 0)) throw InputError("zome panel: --repair-band must be >= 0");
   if (!(o.repair_shuffle >= 0)) throw InputError("zome panel: --repair-shuffle must be >= 0");
   if (!std::isfinite(o.repair_lead)) throw InputError("zome panel: --repair-lead must be a number");

@@ -31,6 +31,13 @@ int nearest_vertex(const PolyMesh& s, const Vec3& p) {
 
 }  // namespace
 
+std::string growth_status(bool stopped, bool time_up, int open_front_nodes, double covered,
+                          double min_coverage) {
+  if (stopped) return time_up ? "time_limit" : "stopped";
+  if (open_front_nodes > 0) return "open_front";
+  return covered < min_coverage ? "low_coverage" : "complete";
+}
+
 PanelResult panel_surface(const PolyMesh& input, const PanelOptions& options, Progress& progress) {
   validate(options);
   require_disk(input, "input");
@@ -95,9 +102,6 @@ PanelResult panel_surface(const PolyMesh& input, const PanelOptions& options, Pr
   r.fill_steps = out.fill_steps;
   r.segment_cases = out.cases;
   const bool time_up = o.time_limit > 0 && seconds() > o.time_limit;
-  r.complete = !out.stopped && out.open_front_nodes == 0;
-  r.status = out.stopped ? (time_up ? "time_limit" : "stopped")
-                         : (r.complete ? "complete" : "open_front");
   const zome::ZomeSystem& sys = zome::zome_system();
   for (const auto& f : r.model.faces) {
     std::vector<int> edges;
@@ -107,6 +111,9 @@ PanelResult panel_surface(const PolyMesh& input, const PanelOptions& options, Pr
   }
   progress("stats", -1, "distance and coverage");
   r.stats = panel_stats(r.model, surface);
+  r.status = growth_status(out.stopped, time_up, out.open_front_nodes, r.stats.covered_area_fraction,
+                           o.min_coverage);
+  r.complete = r.status == "complete";
   return r;
 }
 

@@ -74,9 +74,11 @@ json report_json(const PanelResult& r, const PanelOptions& p) {
                        {"repair_radius_steps", p.repair_radius_steps},
                        {"repair_band", p.repair_band},
                        {"repair_tabu", p.repair_tabu},
+                       {"max_repairs_per_place", p.max_repairs_per_place},
                        {"repair_shuffle", p.repair_shuffle},
                        {"repair_lead", p.repair_lead},
                        {"seed", p.seed},
+                       {"min_coverage", p.min_coverage},
                        {"time_limit", p.time_limit}};
   report["result"] = r.to_json();
   std::string mode_table = p.has_start ? "U/" : "A/";  // Table 10.1's A/F, U/S1, ...

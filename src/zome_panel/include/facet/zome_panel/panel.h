@@ -81,6 +81,11 @@ struct PanelOptions {
   /// (1 - distance / zone radius) (0: off).
   double repair_lead = 0;
   std::uint64_t seed = 1;
+  /// A paneling whose front reached the boundary of S everywhere is "complete" only if it
+  /// covers at least this fraction of S's area (PanelStats::covered_area_fraction); else its
+  /// status is "low_coverage": Z closed over parts of S narrower than a panel (the fingers of a
+  /// hand at a coarse scale) or left given-up places uncovered.
+  double min_coverage = 0.9;
   /// Wall-clock limit in seconds (0: none) and an external stop flag (Ctrl-C): the largest
   /// valid partial paneling grown so far is returned with `complete == false`.
   double time_limit = 0;
@@ -103,8 +108,10 @@ struct PanelStats {
 
 struct PanelResult {
   zome::ZomeModel model;  ///< exact nodes, struts, faces; transform places it on S
-  bool complete = false;  ///< the front reached the boundary of S everywhere
-  std::string status;     ///< "complete", "time_limit", "stopped", "open_front"
+  /// The front reached the boundary of S everywhere and Z covers at least min_coverage of S.
+  bool complete = false;
+  /// growth_status(): "complete", "low_coverage", "open_front", "time_limit", "stopped".
+  std::string status;
   int fixes = 0;          ///< deadlock repairs (Table 10.1's "fix")
   int open_places = 0;    ///< front places given up after max_repairs_per_place repairs
   int fills = 0;          ///< optimal segment fillings committed
@@ -125,6 +132,13 @@ void require_disk(const PolyMesh& surface, const std::string& source);
 /// Grows the paneling. Throws InputError for bad options or a non-disk input.
 PanelResult panel_surface(const PolyMesh& surface, const PanelOptions& options,
                           Progress& progress = Progress::none());
+
+/// The status of a growing: "stopped" / "time_limit" (stopped by the flag / the time limit),
+/// "open_front" (front nodes inside S left, given-up places), "low_coverage" (the front
+/// reached the boundary of S everywhere but covers less than `min_coverage` of S's area),
+/// else "complete".
+std::string growth_status(bool stopped, bool time_up, int open_front_nodes, double covered,
+                          double min_coverage);
 
 /// Table 10.1 columns, distance to S and covered area of a model placed on `surface`.
 PanelStats panel_stats(const zome::ZomeModel& model, const PolyMesh& surface);
