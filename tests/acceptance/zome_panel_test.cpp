@@ -222,6 +222,31 @@ TEST(ZomePanelRepair, TabuRingsBreakRepeatedDeadlocks) {
   EXPECT_LT(tabu["result"]["growing"]["fixes"].get<int>(), fixes_widen);
 }
 
+TEST(ZomePanelStatus, FrontClosedOverTheFingersIsNotComplete) {
+  // Fillings can close the front across a part of S narrower than a panel (palm to back of a
+  // hand): Z then ends on the boundary of S everywhere with the fingers never reached. The
+  // status says so (low_coverage, not complete), by the coverage the test recomputes itself.
+  const auto in = patch("hand_open.obj");
+  if (in.empty()) GTEST_SKIP() << "../shared/data/patches/hand_open.obj not found";
+  TempDir tmp;
+  const auto out = tmp / "out.zome.json";
+  const auto rep = tmp / "report.json";
+  const auto r = run_cli("zome panel '" + in.string() + "' -o '" + out.string() +
+                         "' --faces 400 --max-repairs-per-place 2 --threads 1 --quiet --report '" + rep.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_valid_paneling(out);
+  const auto j = read_json(rep);
+  const zome::ZomeModel m = zome::read_model(out);
+  const PolyMesh s = read_mesh(in);
+  const double b2 = zome::kPhi * zome::kPhi * m.transform.scale;
+  const double covered = covered_fraction(s, m, 0.5 * b2);
+  ASSERT_LT(covered, 0.9) << "hand_open at 400 with 2 repairs per place no longer closes over the fingers";
+  EXPECT_NEAR(j["result"]["covered_area_fraction"].get<double>(), covered, 0.01);
+  EXPECT_GT(j["result"]["growing"]["fixes"].get<int>(), 0);
+  EXPECT_EQ(j["status"], "low_coverage") << j["result"].dump(1);
+  EXPECT_EQ(j["result"]["complete"], false);
+}
+
 struct SymmetryCase {
   std::string patch, plane, extra;
   int type;
