@@ -119,3 +119,40 @@ TEST(SurfaceProjector, ClosestPointAndNormalsFromManyThreads) {
     EXPECT_GT(h.normal.dot(h.point.normalized()), 0.99);       // outward, close to radial
   }
 }
+
+TEST(SurfaceProjector, HintedSearchFindsTheSameClosestPoint) {
+  // A hint (the hit of another query, near or far) only bounds the search: the closest point
+  // is the one of the plain search, checked against a brute-force minimum over the triangles.
+  const PolyMesh mesh = generate::shell_roof(10);
+  const SurfaceProjector projector(mesh);
+  std::vector<std::array<Vec3, 3>> tris;
+  for (auto f : mesh.faces()) {
+    std::vector<Vec3> c;
+    for (auto v : mesh.fv_range(f)) c.push_back(to_eigen(mesh.point(v)));
+    for (std::size_t k = 1; k + 1 < c.size(); ++k) tris.push_back({c[0], c[k], c[k + 1]});
+  }
+  auto brute = [&](const Vec3& q) {  // squared distance to the nearest triangle, by sampling
+    double best = 1e300;
+    for (const auto& t : tris)
+      for (int i = 0; i <= 40; ++i)
+        for (int j = 0; i + j <= 40; ++j) {
+          const Vec3 p = (i * t[0] + j * t[1] + (40 - i - j) * t[2]) / 40.0;
+          best = std::min(best, (p - q).squaredNorm());
+        }
+    return best;
+  };
+  SurfaceProjector::Hit far = projector.project(Vec3(-5, -5, 3));
+  for (int i = 0; i < 60; ++i) {
+    const Vec3 q(std::sin(i * 1.7) * 1.2, std::cos(i * 0.9) * 1.2, 0.4 * std::sin(i * 0.37));
+    const auto plain = projector.project(q);
+    const auto near = projector.project(q + Vec3(0.01, -0.02, 0.005));
+    for (const auto& hint : {near, far}) {
+      const auto hinted = projector.project(q, hint);
+      EXPECT_NEAR(hinted.distance, plain.distance, 1e-12);
+      EXPECT_NEAR((hinted.point - plain.point).norm(), 0.0, 1e-9);
+      EXPECT_GE(hinted.triangle, 0);
+    }
+    EXPECT_LE(plain.distance * plain.distance, brute(q) + 1e-12);
+    far = plain;
+  }
+}

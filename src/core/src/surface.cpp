@@ -20,6 +20,7 @@ Vec3 to_vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
 }  // namespace
 
 struct SurfaceProjector::Impl {
+  Hit hit(const Vec3& q, const Point& point, Iterator it) const;
   std::vector<Triangle> triangles;
   std::vector<std::array<int, 3>> corners;  // vertex ids of each triangle
   std::vector<int> face_of_triangle;
@@ -65,10 +66,28 @@ std::size_t SurfaceProjector::triangles() const { return impl_->triangles.size()
 
 SurfaceProjector::Hit SurfaceProjector::project(const Vec3& q) const {
   const auto& d = *impl_;
-  Hit hit;
-  if (d.triangles.empty()) return hit;
+  if (d.triangles.empty()) return {};
   const auto [point, it] = d.tree.closest_point_and_primitive(to_cgal(q));
+  return d.hit(q, point, it);
+}
+
+SurfaceProjector::Hit SurfaceProjector::project(const Vec3& q, const Hit& hint) const {
+  const auto& d = *impl_;
+  if (d.triangles.empty()) return {};
+  if (hint.triangle < 0 || std::size_t(hint.triangle) >= d.triangles.size()) return project(q);
+  // The closest point on the hint's triangle bounds the search tighter than the hint's point.
+  const Point qc = to_cgal(q);
+  const Point start = K().construct_projected_point_3_object()(d.triangles[std::size_t(hint.triangle)], qc);
+  const auto [point, it] = d.tree.closest_point_and_primitive(
+      qc, std::make_pair(start, d.triangles.cbegin() + hint.triangle));
+  return d.hit(q, point, it);
+}
+
+SurfaceProjector::Hit SurfaceProjector::Impl::hit(const Vec3& q, const Point& point, Iterator it) const {
+  const auto& d = *this;
+  Hit hit;
   const std::size_t t = static_cast<std::size_t>(it - d.triangles.cbegin());
+  hit.triangle = static_cast<int>(t);
   hit.point = to_vec(point);
   hit.distance = (hit.point - q).norm();
   hit.face = d.face_of_triangle[t];

@@ -35,6 +35,7 @@ int Grower::node(const ZVec& z) {
   n.w = Vec3(w[0], w[1], w[2]);
   const auto hit = projector_.project(n.w);
   n.normal = hit.normal;
+  n.hit = hit;
   n.G = field_.at(surface_, hit.face, hit.point);
   n.outside = n.G >= 1 - 1e-7;
   n.dist = hit.distance;
@@ -90,41 +91,82 @@ double Grower::cost(int sides, const std::array<int, 4>& ids) {
   auto it = cost_cache_.find(key);
   if (it != cost_cache_.end()) return it->second;
   std::array<Vec3, 4> c;
-  for (int i = 0; i < sides; ++i) c[i] = nodes_[ids[i]].w;
-  const double v = panel_cost(projector_, sides, c, frame_.scale, options_.alpha);
+  std::array<SurfaceProjector::Hit, 4> hits;
+  for (int i = 0; i < sides; ++i) c[i] = nodes_[ids[i]].w, hits[i] = nodes_[ids[i]].hit;
+  const double v = panel_cost(projector_, sides, c, frame_.scale, options_.alpha, &hits);
   cost_cache_.emplace(key, v);
   return v;
 }
 
-double panel_cost(const SurfaceProjector& proj, int sides, const std::array<Vec3, 4>& c,
-                  double b0, double alpha) {
-  // Regular samples: the order-3 barycentric lattice of a triangle (10 points), the 4 x 4
-  // bilinear lattice of a quad (16 points).
+namespace {
+
+Vec3 panel_normal(int sides, const std::array<Vec3, 4>& c) {
   Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
   if (sides == 4) n = (c[2] - c[0]).cross(c[3] - c[1]);
-  n.normalize();
+  return n.normalized();
+}
+
+/// (1 - alpha) E_close + alpha E_orient from the sums over `count` samples.
+double combine_cost(double close, double orient, int count, double b0, double alpha) {
+  const double e_close = close / (count * b0 * b0);
+  const double e_orient = orient / (4.0 * count);
+  return (1 - alpha) * e_close + alpha * e_orient;
+}
+
+}  // namespace
+
+double panel_cost_at_corners(int sides, const std::array<Vec3, 4>& c, double b0, double alpha,
+                             const std::array<SurfaceProjector::Hit, 4>& corner_hits) {
+  const Vec3 n = panel_normal(sides, c);
+  double close = 0, orient = 0;
+  for (int k = 0; k < sides; ++k) {
+    close += (corner_hits[k].point - c[k]).squaredNorm();
+    orient += (corner_hits[k].normal - n).squaredNorm();
+  }
+  return combine_cost(close, orient, sides == 3 ? 10 : 16, b0, alpha);
+}
+
+double panel_cost(const SurfaceProjector& proj, int sides, const std::array<Vec3, 4>& c,
+                  double b0, double alpha, const std::array<SurfaceProjector::Hit, 4>* corner_hits) {
+  // Regular samples: the order-3 barycentric lattice of a triangle (10 points), the 4 x 4
+  // bilinear lattice of a quad (16 points); the corners are samples.
+  const Vec3 n = panel_normal(sides, c);
+  std::array<SurfaceProjector::Hit, 4> corner;
+  for (int k = 0; k < sides; ++k) corner[k] = corner_hits ? (*corner_hits)[k] : proj.project(c[k]);
   double close = 0, orient = 0;
   int count = 0;
-  auto sample = [&](const Vec3& p) {
-    const auto hit = proj.project(p);
+  auto add = [&](const Vec3& p, const SurfaceProjector::Hit& hit) {
     close += (hit.point - p).squaredNorm();
     orient += (hit.normal - n).squaredNorm();
     ++count;
   };
+  // Sample p with lattice weights w on the corners (out of 3 for a triangle, 9 for a quad): a
+  // corner itself, or searched from the sample before it (a lattice neighbour).
+  SurfaceProjector::Hit last = corner[0];
+  auto sample = [&](const Vec3& p, const std::array<int, 4>& w) {
+    const int k = int(std::max_element(w.begin(), w.begin() + sides) - w.begin());
+    if (w[k] == (sides == 3 ? 3 : 9)) {
+      last = corner[k];
+      add(c[k], last);
+    } else {
+      last = proj.project(p, last);
+      add(p, last);
+    }
+  };
   if (sides == 3) {
     for (int i = 0; i <= 3; ++i)
       for (int j = 0; i + j <= 3; ++j)
-        sample((double(i) * c[0] + double(j) * c[1] + double(3 - i - j) * c[2]) / 3.0);
+        sample((double(i) * c[0] + double(j) * c[1] + double(3 - i - j) * c[2]) / 3.0, {i, j, 3 - i - j, 0});
   } else {
     for (int i = 0; i <= 3; ++i)
       for (int j = 0; j <= 3; ++j) {
         const double u = i / 3.0, v = j / 3.0;
-        sample((1 - u) * (1 - v) * c[0] + u * (1 - v) * c[1] + u * v * c[2] + (1 - u) * v * c[3]);
+        // weights (in ninths) (1-u)(1-v), u(1-v), uv, (1-u)v
+        sample((1 - u) * (1 - v) * c[0] + u * (1 - v) * c[1] + u * v * c[2] + (1 - u) * v * c[3],
+               {(3 - i) * (3 - j), i * (3 - j), i * j, (3 - i) * j});
       }
   }
-  const double e_close = close / (count * b0 * b0);
-  const double e_orient = orient / (4.0 * count);
-  return (1 - alpha) * e_close + alpha * e_orient;
+  return combine_cost(close, orient, count, b0, alpha);
 }
 
 double Grower::front_angle(int prev, int v, int next) const {

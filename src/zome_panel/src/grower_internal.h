@@ -36,14 +36,22 @@ inline std::vector<std::uint64_t> grid_cells(const detail::PanelGeom& g) {
 }
 
 /// Cost(p, S) = (1 - alpha) E_close + alpha E_orient on regular samples (Section 10.2);
-/// b0 is the world length of the short blue strut.
+/// b0 is the world length of the short blue strut. `corner_hits`: the corners' projections if
+/// known (the same as projecting them here); the other samples are searched from the nearest
+/// corner's.
 double panel_cost(const SurfaceProjector& proj, int sides, const std::array<Vec3, 4>& corners,
-                  double b0, double alpha);
+                  double b0, double alpha,
+                  const std::array<SurfaceProjector::Hit, 4>* corner_hits = nullptr);
+/// The part of panel_cost from the samples at the corners (projections `corner_hits`): a lower
+/// bound of the cost, all its terms being >= 0.
+double panel_cost_at_corners(int sides, const std::array<Vec3, 4>& corners, double b0, double alpha,
+                             const std::array<SurfaceProjector::Hit, 4>& corner_hits);
 
 struct Grower::Node {
   zome::ZVec z;
   Vec3 w;          ///< world position
   Vec3 normal;     ///< surface normal at pi(w)
+  SurfaceProjector::Hit hit;  ///< pi(w)
   double G = 0;    ///< arrival time G(pi(w))
   double dist = 0; ///< |w - pi(w)|
   bool outside = false;

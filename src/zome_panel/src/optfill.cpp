@@ -3,6 +3,7 @@
 // intersection tests and the pointy-filling penalty (Section 10.2).
 #include <algorithm>
 #include <cmath>
+#include <queue>
 
 #include "facet/zome/collisions.h"
 #include "grower_internal.h"
@@ -251,8 +252,51 @@ std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, in
     if (ok && !forbidden_.empty() && forbidden_.count(loop_key(p.sides, p.nodes))) ok = false;
     if (ok && symmetry_ok(p)) cands.push_back(p);
   }
-  for (PlacedPanel& p : cands) p.cost = cost(p.sides, p.nodes);  // cached per panel
+  std::vector<char> closes(cands.size(), 0);
+  for (std::size_t i = 0; i < cands.size(); ++i)
+    for (int k = 2; k < cands[i].sides; ++k) closes[i] = closes[i] || in_use(cands[i].nodes[k]);
+  keep_cheapest(cands, closes);
   return cands;
+}
+
+void Grower::keep_cheapest(std::vector<PlacedPanel>& cands, const std::vector<char>& closes) {
+  // recurse() tries the `branching` cheapest panels and every panel that reaches a node of Z.
+  // A panel of the others whose lower bound exceeds the branching-th cheapest cost computed so
+  // far cannot be among the cheapest: it is dropped without computing its samples' projections
+  // (most of the growing's time). The panels kept are those recurse() would keep of all.
+  const std::size_t keep = std::size_t(options_.branching);
+  std::vector<char> take(cands.size(), 0);
+  std::priority_queue<double> cheapest;  // the `keep` smallest costs so far (max on top)
+  auto computed = [&](std::size_t i) {
+    cands[i].cost = cost(cands[i].sides, cands[i].nodes);  // cached per panel
+    take[i] = 1;
+    cheapest.push(cands[i].cost);
+    if (cheapest.size() > keep) cheapest.pop();
+  };
+  std::vector<std::pair<double, std::size_t>> open;  // (lower bound, index) of the others
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    if (closes[i]) computed(i);
+    else open.push_back({cost_lower_bound(cands[i].sides, cands[i].nodes), i});
+  }
+  std::sort(open.begin(), open.end());
+  for (const auto& [bound, i] : open) {
+    if (cheapest.size() == keep && bound > cheapest.top()) break;  // sorted: so are the rest
+    computed(i);
+  }
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < cands.size(); ++i)
+    if (take[i]) cands[n++] = cands[i];
+  cands.resize(n);
+}
+
+double Grower::cost_lower_bound(int sides, const std::array<int, 4>& ids) const {
+  auto it = cost_cache_.find(loop_key(sides, ids));
+  if (it != cost_cache_.end()) return it->second;
+  std::array<Vec3, 4> c;
+  std::array<SurfaceProjector::Hit, 4> hits;
+  for (int i = 0; i < sides; ++i) c[i] = nodes_[ids[i]].w, hits[i] = nodes_[ids[i]].hit;
+  // The corner terms of panel_cost, less a rounding margin (the cost sums them in another order).
+  return (1 - 1e-9) * panel_cost_at_corners(sides, c, frame_.scale, options_.alpha, hits);
 }
 
 bool Grower::one_chain(const std::vector<int>& front) const {
@@ -313,8 +357,11 @@ void Grower::recurse(Search& s, State& st, int depth) {
   std::vector<PlacedPanel> cands = candidates(s, st, x, y);
   if (cands.empty()) return;
   auto in_use = [&](int v) { return used(st, v); };
-  std::sort(cands.begin(), cands.end(),
-            [](const PlacedPanel& a, const PlacedPanel& b) { return a.cost < b.cost; });
+  // By cost, ties by the loop (an order independent of which panels candidates() dropped).
+  std::sort(cands.begin(), cands.end(), [](const PlacedPanel& a, const PlacedPanel& b) {
+    if (a.cost != b.cost) return a.cost < b.cost;
+    return loop_key(a.sides, a.nodes).n < loop_key(b.sides, b.nodes).n;
+  });
   if (int(cands.size()) > options_.branching) {
     // Beyond the `branching` cheapest panels, keep every panel that reaches an existing front
     // node: only such panels can close the ring around the inner node.

@@ -20,9 +20,13 @@ class SurfaceProjector {
     Vec3 face_normal;   ///< unit normal of the triangle hit
     Vec3 normal;        ///< unit normal interpolated from area-weighted vertex normals
     int face = -1;      ///< face of the source mesh that contains `point`
+    int triangle = -1;  ///< triangle of the tree (a face fanned into triangles) containing `point`
     double distance = 0;
   };
   Hit project(const Vec3& q) const;
+  /// The same closest point, searched from `hint` (the hit of a nearby query): its distance
+  /// bounds the search from the start, which makes queries near earlier ones cheaper.
+  Hit project(const Vec3& q, const Hit& hint) const;
   double squared_distance(const Vec3& q) const;
 
   std::size_t triangles() const;

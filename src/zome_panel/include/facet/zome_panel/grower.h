@@ -111,8 +111,16 @@ class Grower {
   struct Node;
   struct Face;
   void recurse(Search& s, State& st, int depth);
-  /// Panels(s) on the active strut (x -> y) that pass the cheap tests, with their costs.
+  /// Panels(s) on the active strut (x -> y) that pass the cheap tests, with their costs: of
+  /// those that do not reach a node of Z, only the ones that can be among the `branching`
+  /// cheapest (by cost_lower_bound), which are all recurse() tries of them.
   std::vector<PlacedPanel> candidates(const Search& s, const State& st, int x, int y);
+  /// A lower bound of cost(): the cost's terms at the panel's corners alone (their
+  /// projections are the nodes'), or the cost if it is cached.
+  double cost_lower_bound(int sides, const std::array<int, 4>& nodes) const;
+  /// Keeps of `cands` (each flagged whether it reaches a node of Z) those recurse() can try
+  /// and gives them their costs; see candidates().
+  void keep_cheapest(std::vector<PlacedPanel>& cands, const std::vector<char>& closes);
   bool used(const State& st, int node) const;  ///< in a placed or tentative panel
   bool edge_free(const State& st, int a, int b) const;
   bool slot_free(const State& st, int a, int b) const;
