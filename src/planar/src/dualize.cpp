@@ -284,18 +284,25 @@ long condition_count(const FabricationReport& f, const std::string& name) {
 
 namespace {
 
+/// Ipopt iterations without progress after which a solve with a retry after it stops
+/// (SolverOptions::ipopt_stall_window).
+constexpr int kIpoptStallWindow = 50;
+
 /// The VTPI solve with its regularized retries (Section 3.4's problem is ill-conditioned where
 /// tangent planes are nearly parallel), accumulating iterations and times into `res`.
 void solve_with_retries(const VtpiSetup& s, const SolverOptions& solver, DualizeResult& res,
                         Progress& progress, Stopwatch& setup_clock) {
   const DualizeOptions& o = s.o;
-  auto run = [&](double w_fair, double w_norm) {
+  auto run = [&](double w_fair, double w_norm, bool retry_follows) {
     SolveWeights w;
     w.w_fair = w_fair, w.w_norm = w_norm;
     Problem prob = build_problem(s, w, nullptr);
     res.seconds_setup += setup_clock.seconds();
     setup_clock.restart();
-    res.solve = solve(prob, solver, progress);
+    // An Ipopt solve that has a retry after it stops where it stalls (kIpoptStallWindow).
+    SolverOptions so = solver;
+    if (retry_follows && so.ipopt_stall_window == 0) so.ipopt_stall_window = kIpoptStallWindow;
+    res.solve = solve(prob, so, progress);
     setup_clock.restart();  // a retry's setup must not count this solve
     ++res.solves;
     res.iterations += res.solve.iterations;
@@ -304,7 +311,8 @@ void solve_with_retries(const VtpiSetup& s, const SolverOptions& solver, Dualize
     res.energies = res.solve.term_values;
   };
   res.w_fair_used = o.weights.fair, res.w_norm_used = o.weights.norm;
-  run(o.weights.fair, o.weights.norm);
+  const bool fairing_retry = o.retry_fairing > o.weights.fair, normals_retry = o.retry_normals > o.weights.norm;
+  run(o.weights.fair, o.weights.norm, fairing_retry || normals_retry);
   // Caps (time, iterations) are the user's; anything else gets up to two regularized retries
   // from the start: a little fairing, then (if that fails too) a little E_norm. Pure E_pos
   // duals are ill-conditioned where tangent planes are nearly parallel or meet at sharp
@@ -314,16 +322,16 @@ void solve_with_retries(const VtpiSetup& s, const SolverOptions& solver, Dualize
     return res.solve.status.find("time") != std::string::npos ||
            res.solve.status.find("maximum") != std::string::npos;
   };
-  auto retry = [&](double w_fair, double w_norm, const std::string& what) {
+  auto retry = [&](double w_fair, double w_norm, const std::string& what, bool retry_follows) {
     if (res.first_failure.empty()) res.first_failure = res.solve.status;
     progress("optimize", -1, "Ipopt: " + res.solve.status + "; retrying with " + what);
     res.w_fair_used = w_fair, res.w_norm_used = w_norm;
-    run(w_fair, w_norm);
+    run(w_fair, w_norm, retry_follows);
   };
-  if (!res.solve.success && !capped() && o.retry_fairing > o.weights.fair)
-    retry(o.retry_fairing, o.weights.norm, "w_fair " + std::to_string(o.retry_fairing));
-  if (!res.solve.success && !capped() && o.retry_normals > o.weights.norm)
-    retry(o.weights.fair, o.retry_normals, "w_norm " + std::to_string(o.retry_normals));
+  if (!res.solve.success && !capped() && fairing_retry)
+    retry(o.retry_fairing, o.weights.norm, "w_fair " + std::to_string(o.retry_fairing), normals_retry);
+  if (!res.solve.success && !capped() && normals_retry)
+    retry(o.weights.fair, o.retry_normals, "w_norm " + std::to_string(o.retry_normals), false);
 }
 
 /// Star-shape rows (detail::StarFaceConstraints) for the dual faces `faces`: centre the input

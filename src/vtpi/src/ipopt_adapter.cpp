@@ -188,7 +188,7 @@ class Adapter : public Ipopt::TNLP {
     if (lambda) result.lambda.assign(lambda, lambda + m);
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr,
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj, Number inf_pr,
                              Number inf_du, Number mu, Number, Number, Number, Number, Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     result.iterations = iter;
@@ -201,7 +201,23 @@ class Adapter : public Ipopt::TNLP {
       stopped_for_time = true;
       return false;
     }
+    if (o_.ipopt_stall_window > 0 && mode == Ipopt::RegularMode && stalled(iter, obj, inf_pr, inf_du)) {
+      stopped_stalled = true;
+      return false;
+    }
     return true;
+  }
+
+  /// SolverOptions::ipopt_stall_window's rule.
+  bool stalled(Index iter, double obj, double inf_pr, double inf_du) {
+    if (inf_pr <= 1e-3) {
+      const bool lower = !(obj >= record_energy_ - 1e-3 * std::abs(record_energy_));
+      const bool dual = !(inf_du >= 0.1 * record_dual_);
+      if (lower || dual) record_iteration_ = iter;
+      if (lower) record_energy_ = obj;
+      if (dual) record_dual_ = inf_du;
+    }
+    return iter - record_iteration_ >= o_.ipopt_stall_window;
   }
 
   int n_ = 0, m_ = 0;
@@ -210,7 +226,9 @@ class Adapter : public Ipopt::TNLP {
   std::vector<std::size_t> jac_count_, hess_term_count_, hess_con_count_;
   SolveResult result;
   double fcn_ = 0;
-  bool stopped_for_time = false;
+  bool stopped_for_time = false, stopped_stalled = false;
+  double record_energy_ = HUGE_VAL, record_dual_ = HUGE_VAL;
+  Index record_iteration_ = 0;
   Stopwatch clock_;
 
  private:
@@ -286,7 +304,9 @@ SolveResult solve_ipopt(const Problem& problem, const SolverOptions& options, Pr
   }
   SolveResult r = std::move(nlp->result);
   r.status_code = static_cast<int>(status);
-  r.status = status_name(status);
+  r.status = nlp->stopped_stalled ? "stalled (no 0.1 % lower energy, no 10-fold lower dual infeasibility in " +
+                                        std::to_string(options.ipopt_stall_window) + " iterations)"
+                                  : status_name(status);
   r.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   r.seconds_total = total.seconds();
   r.seconds_function = nlp->fcn_;

@@ -143,6 +143,12 @@ struct SolverOptions {
   /// decocube dual needs more than 500 SQP iterations at steady progress (solved after 678, where
   /// Ipopt from the start takes about 500 iterations and 500 s).
   int stall_window = 250;
+  /// Ipopt: stop ("stalled") when for `ipopt_stall_window` iterations of the regular phase no
+  /// nearly feasible iterate (violation <= 1e-3) lowered the best energy by 0.1 % nor the best
+  /// dual infeasibility 10-fold (0: never). For a solve with a fallback after it: a pure E_pos
+  /// elk.off dual sits at energy 0.152 and dual 0.0437 from iteration 7 until Ipopt's
+  /// restoration fails at 156.
+  int ipopt_stall_window = 0;
   /// Drop the constraints' curvature from the Lagrangian Hessian (a Gauss-Newton-like SQP
   /// step: slower locally, but no inertia corrections far from the solution). Used for a first
   /// phase by the applications; the reference path keeps it false.
