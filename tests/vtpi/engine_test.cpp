@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "facet/vtpi/detail/stall.h"
 #include "facet/vtpi/engine.h"
 #include "facet/vtpi/terms.h"
 
@@ -188,4 +189,32 @@ TEST(VtpiEngine, TimeLimitStopsAndSaysWhy) {
   auto res = solve(p, o, facet::Progress::none());
   EXPECT_FALSE(res.success);
   EXPECT_NE(res.status.find("time"), std::string::npos) << res.status;
+}
+
+// The Ipopt stall rule (SolverOptions::ipopt_stall_window): a plateau of energy and dual
+// infeasibility stops after the window; a solve converging at a constant energy (its dual
+// infeasibility falling) and one still far from feasible do not.
+TEST(VtpiStall, PlateauStopsConvergenceAndInfeasibleIteratesDoNot) {
+  using facet::vtpi::detail::StallRule;
+  StallRule plateau(50);
+  int stopped = -1;
+  for (int it = 0; it < 200 && stopped < 0; ++it) {
+    const double e = it < 7 ? 0.5 - 0.05 * it : 0.152, dual = it < 7 ? 1.0 : 0.0437;
+    if (plateau.stalled(it, e, it < 4 ? 0.3 : 1e-10, dual)) stopped = it;
+  }
+  EXPECT_EQ(stopped, 7 + 50);
+
+  StallRule converging(50);
+  for (int it = 0; it < 300; ++it)
+    EXPECT_FALSE(converging.stalled(it, 0.0634, 1e-12, std::pow(10.0, -0.05 * it))) << it;
+
+  StallRule infeasible(50);
+  for (int it = 0; it < 300; ++it) EXPECT_FALSE(infeasible.stalled(it, 0.1, 0.5, 1.0)) << it;
+  // The window starts at the first nearly feasible iterate.
+  EXPECT_FALSE(infeasible.stalled(300, 0.1, 1e-6, 1.0));
+  EXPECT_FALSE(infeasible.stalled(349, 0.1, 1e-6, 1.0));
+  EXPECT_TRUE(infeasible.stalled(350, 0.1, 1e-6, 1.0));
+
+  StallRule off(0);
+  for (int it = 0; it < 300; ++it) EXPECT_FALSE(off.stalled(it, 0.1, 0.0, 1.0));
 }

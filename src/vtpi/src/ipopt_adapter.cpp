@@ -16,6 +16,7 @@
 
 #include "facet/core/errors.h"
 #include "facet/core/report.h"
+#include "facet/vtpi/detail/stall.h"
 #include "facet/vtpi/engine.h"
 
 namespace facet::vtpi {
@@ -201,23 +202,11 @@ class Adapter : public Ipopt::TNLP {
       stopped_for_time = true;
       return false;
     }
-    if (o_.ipopt_stall_window > 0 && mode == Ipopt::RegularMode && stalled(iter, obj, inf_pr, inf_du)) {
+    if (o_.ipopt_stall_window > 0 && mode == Ipopt::RegularMode && stall_.stalled(iter, obj, inf_pr, inf_du)) {
       stopped_stalled = true;
       return false;
     }
     return true;
-  }
-
-  /// SolverOptions::ipopt_stall_window's rule.
-  bool stalled(Index iter, double obj, double inf_pr, double inf_du) {
-    if (inf_pr <= 1e-3) {
-      const bool lower = !(obj >= record_energy_ - 1e-3 * std::abs(record_energy_));
-      const bool dual = !(inf_du >= 0.1 * record_dual_);
-      if (lower || dual) record_iteration_ = iter;
-      if (lower) record_energy_ = obj;
-      if (dual) record_dual_ = inf_du;
-    }
-    return iter - record_iteration_ >= o_.ipopt_stall_window;
   }
 
   int n_ = 0, m_ = 0;
@@ -227,14 +216,13 @@ class Adapter : public Ipopt::TNLP {
   SolveResult result;
   double fcn_ = 0;
   bool stopped_for_time = false, stopped_stalled = false;
-  double record_energy_ = HUGE_VAL, record_dual_ = HUGE_VAL;
-  Index record_iteration_ = 0;
   Stopwatch clock_;
 
  private:
   const Problem& p_;
   const SolverOptions& o_;
   Progress& progress_;
+  detail::StallRule stall_{o_.ipopt_stall_window};
 };
 
 bool is_number(const std::string& s, double& v) {
