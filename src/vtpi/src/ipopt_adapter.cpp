@@ -5,13 +5,18 @@
 #include <IpIpoptApplication.hpp>
 #include <IpRegOptions.hpp>
 #include <IpTNLP.hpp>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include "facet/core/errors.h"
 #include "facet/core/report.h"
+#include "facet/vtpi/detail/stall.h"
 #include "facet/vtpi/engine.h"
 
 namespace facet::vtpi {
@@ -184,7 +189,7 @@ class Adapter : public Ipopt::TNLP {
     if (lambda) result.lambda.assign(lambda, lambda + m);
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr,
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj, Number inf_pr,
                              Number inf_du, Number mu, Number, Number, Number, Number, Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     result.iterations = iter;
@@ -197,6 +202,10 @@ class Adapter : public Ipopt::TNLP {
       stopped_for_time = true;
       return false;
     }
+    if (o_.ipopt_stall_window > 0 && mode == Ipopt::RegularMode && stall_.stalled(iter, obj, inf_pr, inf_du)) {
+      stopped_stalled = true;
+      return false;
+    }
     return true;
   }
 
@@ -206,13 +215,14 @@ class Adapter : public Ipopt::TNLP {
   std::vector<std::size_t> jac_count_, hess_term_count_, hess_con_count_;
   SolveResult result;
   double fcn_ = 0;
-  bool stopped_for_time = false;
+  bool stopped_for_time = false, stopped_stalled = false;
   Stopwatch clock_;
 
  private:
   const Problem& p_;
   const SolverOptions& o_;
   Progress& progress_;
+  detail::StallRule stall_{o_.ipopt_stall_window};
 };
 
 bool is_number(const std::string& s, double& v) {
@@ -220,6 +230,25 @@ bool is_number(const std::string& s, double& v) {
   v = std::strtod(s.c_str(), &end);
   return end && *end == '\0' && !s.empty();
 }
+
+/// MUMPS allocates its factor workspace afresh for every factorization (Ipopt's interface frees
+/// it with the factor). Blocks above glibc's largest mmap threshold (32 MB) are mmap-ed, so every
+/// factorization page-faults its whole workspace in again: an elk.off dual solve with E_fair
+/// (3290 triangles) spends 12 million minor faults and a fifth of its CPU time in the kernel.
+/// Inside this guard glibc serves them from the heap and keeps the freed memory (no mmap, no
+/// trimming); afterwards glibc's defaults come back (freed memory is trimmed on the next free).
+class HeapWorkspace {
+ public:
+#if defined(__GLIBC__)
+  HeapWorkspace() { mallopt(M_MMAP_MAX, 0), mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max()); }
+  ~HeapWorkspace() { mallopt(M_MMAP_MAX, kDefaultMmapMax), mallopt(M_TRIM_THRESHOLD, kDefaultTrim); }
+#endif
+  HeapWorkspace(const HeapWorkspace&) = delete;
+  HeapWorkspace& operator=(const HeapWorkspace&) = delete;
+
+ private:
+  static constexpr int kDefaultMmapMax = 65536, kDefaultTrim = 128 * 1024;  // glibc's defaults
+};
 
 }  // namespace
 
@@ -256,10 +285,16 @@ SolveResult solve_ipopt(const Problem& problem, const SolverOptions& options, Pr
     throw SolverError("Ipopt could not be initialized");
   progress("optimize", 0, "Ipopt with " + std::to_string(nlp->n_) + " variables, " +
                               std::to_string(nlp->m_) + " constraints");
-  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
+  Ipopt::ApplicationReturnStatus status;
+  {
+    const HeapWorkspace heap;
+    status = app->OptimizeTNLP(nlp);
+  }
   SolveResult r = std::move(nlp->result);
   r.status_code = static_cast<int>(status);
-  r.status = status_name(status);
+  r.status = nlp->stopped_stalled ? "stalled (no 0.1 % lower energy, no 10-fold lower dual infeasibility in " +
+                                        std::to_string(options.ipopt_stall_window) + " iterations)"
+                                  : status_name(status);
   r.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   r.seconds_total = total.seconds();
   r.seconds_function = nlp->fcn_;
