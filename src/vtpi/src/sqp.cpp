@@ -318,16 +318,14 @@ int Sqp::factorize(double dw) {
 // Ipopt's rule: dw = max(floor, delta_last / 3), then x8 (x100 the first time) until the inertia
 // is that of a minimizer. A dw far above the energy's curvature that still fails means that
 // J is (nearly) rank deficient: then the constraint block is regularized too (dc up to 1e-4).
-double Sqp::inertia_search(double floor, double cap) {
+double Sqp::inertia_search(double floor) {
   for (;;) {
     double dw = std::max(floor, delta_last_ == 0 ? 1e-4 : std::max(1e-20, delta_last_ / 3));
-    if (dw > cap) return -2.0;
     int ok = 0;
     for (int tries = 0; (ok = factorize(dw)) != 1; ++tries) {
       if (out_of_time()) return -1.0;
       if (dw > 1e6 * diag_scale_ || tries > 40) break;
       dw *= delta_last_ == 0 ? 100 : 8;
-      if (dw > cap) return -2.0;
     }
     if (ok == 1) {
       delta_last_ = dw;
@@ -344,11 +342,14 @@ double Sqp::inertia_search(double floor, double cap) {
 // 144 instead of 195 on fertility, the same minimum).
 bool Sqp::factorize_exact_or_projected(double floor, double& dw, bool& projected, bool allow_projection) {
   projected = false;
-  clamped_ = false;
   dw = floor;
   hessians(xfull_, lambda_);
   assemble(false);
-  if (!allow_projection && regularized_last_) return corrected_inertia(floor, dw);
+  if (!allow_projection && regularized_last_) {
+    dw = inertia_search(floor);
+    regularized_last_ = dw > floor;
+    return dw >= 0;
+  }
   int ok = factorize(floor);
   if (ok < 0 && delta_c_ == 0) delta_c_ = 1e-8, ok = factorize(floor);
   if (ok == 1) {
@@ -360,27 +361,7 @@ bool Sqp::factorize_exact_or_projected(double floor, double& dw, bool& projected
     assemble(true);
     if (factorize(floor) == 1) return true;
   }
-  if (!allow_projection) return corrected_inertia(floor, dw);
   dw = inertia_search(floor);
-  regularized_last_ = dw > floor;
-  return dw >= 0;
-}
-
-// The SQP phase: dw I up to kClampFrom x the energy's curvature, beyond that the clamped row
-// curvatures (sqp_clamp.cpp), and a larger dw only where those do not give the inertia either.
-bool Sqp::corrected_inertia(double floor, double& dw) {
-  const double cap = !rows_curv_.empty() ? std::max(floor, kClampFrom * diag_scale_) : HUGE_VAL;
-  dw = inertia_search(floor, cap);
-  if (dw == -2.0) {
-    dw = floor;
-    if (clamp_search(floor)) {
-      delta_last_ = cap;  // the next search starts below the cap again
-      regularized_last_ = true;
-      return true;
-    }
-    delta_last_ = cap;
-    dw = inertia_search(floor);
-  }
   regularized_last_ = dw > floor;
   return dw >= 0;
 }
@@ -426,7 +407,7 @@ void Sqp::trace(const char* phase, double E, double primal, double dual, double 
                 bool proj) const {
   if (o_.print_level > 0)
     std::fprintf(stderr, "newton %-8s %4d  E %.6e  |g| %.2e  dual %.2e  dw %.1e %s step %.3g  t %.2f (factor %.2f, %d; project %.2f)\n",
-                 phase, iterations_, E, primal, dual, dw, proj ? "P" : clamped_ ? "C" : "-", step, total_.seconds(), t_factor_, factorizations_, t_project_);
+                 phase, iterations_, E, primal, dual, dw, proj ? "P" : "-", step, total_.seconds(), t_factor_, factorizations_, t_project_);
 }
 
 }  // namespace facet::vtpi::detail

@@ -13,7 +13,6 @@
 // correction (Wachter & Biegler 2006, Sec. 3.1).
 #include <Eigen/Core>
 #include <array>
-#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,10 +28,6 @@ namespace facet::vtpi::detail {
 
 /// Largest Levenberg-Marquardt regularization, relative to the energy's curvature.
 constexpr double kMaxRegularization = 1e3;
-
-/// The SQP phase's dw I inertia correction up to this multiple of the energy's curvature;
-/// beyond it the rows' curvatures are clamped instead (sqp_clamp.cpp).
-constexpr double kClampFrom = 10;
 
 /// Full steps tried with growing regularization before backtracking.
 constexpr int kRegularizedRetries = 4;
@@ -153,25 +148,10 @@ class Sqp {
   bool out_of_time();
   /// Inertia correction once dw = floor has failed (Ipopt's rule, Wachter & Biegler 2006,
   /// Alg. IC); returns dw, or -1.
-  double inertia_search(double floor, double cap = HUGE_VAL);
+  double inertia_search(double floor);
   /// The exact Hessian with dw = floor if it has the inertia of a minimizer, else (homotopy
   /// only) the row-projected one, else inertia correction.
   bool factorize_exact_or_projected(double floor, double& dw, bool& projected, bool allow_projection);
-  /// The SQP phase's correction once the exact matrix failed: dw I (inertia_search) up to
-  /// kClampFrom x the energy's curvature, then clamped row curvatures, then a larger dw.
-  bool corrected_inertia(double floor, double& dw);
-
-  // ---- the SQP phase's inertia correction by clamped row curvatures (sqp_clamp.cpp)
-  /// Eigen-decomposes every grouped row's curvature lambda_r Hess g_r (Hessians evaluated,
-  /// base_ assembled exactly) and keeps base_ as base_exact_.
-  void decompose_rows();
-  /// base_ = base_exact_ with every row curvature's eigenvalues below -c raised to -c
-  /// (c = 0: the row-projected Hessian of the homotopy).
-  void assemble_clamped(double c);
-  /// The largest clamp c that gives the inertia of a minimizer with dw = floor: from 3 x the
-  /// last one (or half the most negative row eigenvalue) down by 4x, then 0. True: factorized,
-  /// base_ clamped (clamp_last_ = c); false: base_ exact again.
-  bool clamp_search(double floor);
   /// K [dx; y] = [rx; rc] with the current factorization; false if not finite.
   bool kkt_solve(const Eigen::VectorXd& rx, const Eigen::VectorXd& rc, Eigen::VectorXd& dx, Eigen::VectorXd& y);
   void trace(const char* phase, double E, double primal, double dual, double dw, double step, bool proj) const;
@@ -230,11 +210,6 @@ class Sqp {
   int record_iteration_ = 0;                       ///< where it last fell by kStallDecrease
   int restorations_ = 0, acceptable_iterations_ = 0;
   double theta_max_ = -1, theta_min_ = 0;
-  // Clamped row curvatures (sqp_clamp.cpp): per grouped row 12 eigenvalues (ascending) and
-  // 12 x 12 eigenvectors (column-major) of the current curvature; the last clamp (0: none).
-  std::vector<double> row_eval_, row_evec_, base_exact_;
-  double clamp_last_ = 0, row_ev_min_ = 0;
-  bool clamped_ = false;  ///< the current factorization is of a clamped matrix
 };
 
 }  // namespace facet::vtpi::detail

@@ -164,7 +164,7 @@ void Sqp::sqp_phase() {
       if (!timed_out_) status_ = "line search failed";  // else: the restoration ran out of time
       break;
     }
-    trace("sqp", E_, primal_inf, dual_inf, clamped_ ? clamp_last_ : dw, s.alpha, projected);
+    trace("sqp", E_, primal_inf, dual_inf, dw, s.alpha, projected);
     x_ = s.xt;
     set_point(xfull_, x_);
     E_ = s.e_t;
