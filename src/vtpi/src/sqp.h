@@ -3,8 +3,7 @@
 // One object per solve: the constructor lays out the KKT pattern of the problem's free
 // variables and constraint rows, run() iterates in named phases:
 //   initial_multipliers()   least-squares multipliers at the start (as Ipopt);
-//   homotopy()              g(x) = s g(x_0), s from 1 to 0, one Newton step per s
-//                           (path_step; past a fold of the path past_fold_step);
+//   homotopy()              g(x) = s g(x_0), s from 1 to 0, one Newton step per s;
 //   sqp_phase()             line-search SQP on the problem itself: per iteration the termination
 //                           tests, the step (sqp_step: regularized full steps, the second-order
 //                           correction, then filter_backtracking) and, where the line search
@@ -47,9 +46,6 @@ constexpr int kRestorations = 5;
 
 /// Smaller steps in s tried before the homotopy hands over to the plain SQP.
 constexpr int kHomotopyRetries = 12;
-
-/// Equal steps in s from where the homotopy's path folds to s = 0 (Sqp::homotopy).
-constexpr int kPastFoldSteps = 4;
 
 /// Relative residual above which a Cholesky solve (AugmentedCholesky) counts as not meeting the
 /// unperturbed system; the solve then continues with MUMPS.
@@ -163,11 +159,6 @@ class Sqp {
   // ---- the phases (sqp_phases.cpp)
   void initial_multipliers();
   void homotopy();
-  /// One step along the homotopy's path (sqp_phases.cpp); false where none contracts.
-  bool path_step(double& s, double& ds);
-  /// Past the path's fold: one Newton step from s to s - ds on the exact Hessian with the
-  /// inertia correction (its dw into dw); false where that fails.
-  bool past_fold_step(double& s, double ds, double& dw);
   void sqp_phase();
   /// The termination and stop tests of one SQP iteration; true: stop (status_ set).
   bool should_stop(double primal_inf, double dual_inf, double lambda_max);

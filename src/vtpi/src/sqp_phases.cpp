@@ -59,87 +59,49 @@ void Sqp::initial_multipliers() {
 // going from 1 (solved by the start, multipliers 0, W = Hess E) to 0, one Newton step per
 // value of s, the step in s adapted from the contraction of the simplified Newton
 // correction (Deuflhard, "Newton Methods for Nonlinear Problems", Sec. 5.1).
-//
-// Where the path folds (no step in s, however short, contracts: the exact Hessian lacks the
-// inertia of a minimizer and the row-projected one is too far from it), the rest of the path,
-// s_fold to 0, is covered in kPastFoldSteps equal steps, each one Newton step on the exact
-// Hessian with Ipopt's inertia correction (past_fold_step; on the points-only path, where the
-// coplanarity rows are the cause, not on the duals' SQP path). One SQP step from s_fold to 0
-// instead overshoots (gear x1: violation 0.16 -> 0.78, the energy 50x its start) and the SQP
-// phase needs 89 iterations from there; docs/vtpi.md.
 void Sqp::homotopy() {
   double s = m_ > 0 && g0_.lpNorm<Eigen::Infinity>() > o_.constraint_tolerance ? 1.0 : 0.0;
-  double ds = 0.25, s_fold = -1;
+  double ds = 0.25;
   while (s > 0 && iterations_ < o_.max_iterations) {
     if (out_of_time()) break;
     gradient(xfull_, grad_);
     jacobian(xfull_);
     double dw = 0;
-    bool projected = false, moved = false;
-    if (s_fold < 0) {
-      if (!factorize_exact_or_projected(0.0, dw, projected, true)) break;
-      moved = path_step(s, ds);
-      if (!moved) s_fold = s;
-    }
-    if (!moved && !rows_curv_.empty() && !out_of_time()) {
-      projected = false;
-      moved = past_fold_step(s, s_fold / kPastFoldSteps, dw);
+    bool projected = false;
+    if (!factorize_exact_or_projected(0.0, dw, projected, true)) break;
+    bool moved = false;
+    for (int retry = 0; retry < kHomotopyRetries && ds > 1e-8 && !out_of_time(); ++retry) {
+      const double s_new = std::max(0.0, s - ds);
+      Eigen::VectorXd dx, lp;
+      if (!kkt_solve(-grad_, -(g_ - s_new * g0_), dx, lp)) break;
+      Eigen::VectorXd x1 = x_ + dx;
+      set_point(trial_full_, x1);
+      Eigen::VectorXd grad1, g1;
+      gradient(trial_full_, grad1);
+      constraints(trial_full_, g1);
+      jacobian(trial_full_);  // J(x) itself is not needed again: the factorization holds it
+      const Eigen::VectorXd fx = grad1 + jt(lp);
+      Eigen::VectorXd cx, cy;
+      const bool finite = kkt_solve(-fx, -(g1 - s_new * g0_), cx, cy);
+      const double theta = finite ? cx.norm() / std::max(dx.norm(), 1e-300) : HUGE_VAL;
+      if (theta <= 0.5) {
+        x_ = x1 + cx;
+        lambda_ = lp + cy;
+        set_point(xfull_, x_);
+        E_ = energy(xfull_);
+        constraints(xfull_, g_);
+        s = s_new;
+        ds = std::min(1.0, ds * std::clamp(std::sqrt(0.125 / std::max(theta, 1e-12)), 0.5, 4.0));
+        moved = true;
+        break;
+      }
+      ds *= std::clamp(0.5 * std::sqrt(0.125 / theta), 0.05, 0.5);
     }
     ++iterations_;
     trace("homotopy", E_, (g_ - s * g0_).lpNorm<Eigen::Infinity>(), 0, dw, 1 - s, projected);
     progress_("optimize", -1, "homotopy s = " + std::to_string(s));
     if (!moved) break;  // continue with the plain SQP from here
   }
-}
-
-// One step along the path with the current factorization: s -> s - ds, accepted where the
-// simplified Newton correction contracts by 0.5; ds adapted (shortened up to
-// kHomotopyRetries times). False where no step was accepted.
-bool Sqp::path_step(double& s, double& ds) {
-  for (int retry = 0; retry < kHomotopyRetries && ds > 1e-8 && !out_of_time(); ++retry) {
-    const double s_new = std::max(0.0, s - ds);
-    Eigen::VectorXd dx, lp;
-    if (!kkt_solve(-grad_, -(g_ - s_new * g0_), dx, lp)) return false;
-    Eigen::VectorXd x1 = x_ + dx;
-    set_point(trial_full_, x1);
-    Eigen::VectorXd grad1, g1;
-    gradient(trial_full_, grad1);
-    constraints(trial_full_, g1);
-    jacobian(trial_full_);  // J(x) itself is not needed again: the factorization holds it
-    const Eigen::VectorXd fx = grad1 + jt(lp);
-    Eigen::VectorXd cx, cy;
-    const bool finite = kkt_solve(-fx, -(g1 - s_new * g0_), cx, cy);
-    const double theta = finite ? cx.norm() / std::max(dx.norm(), 1e-300) : HUGE_VAL;
-    if (theta <= 0.5) {
-      x_ = x1 + cx;
-      lambda_ = lp + cy;
-      set_point(xfull_, x_);
-      E_ = energy(xfull_);
-      constraints(xfull_, g_);
-      s = s_new;
-      ds = std::min(1.0, ds * std::clamp(std::sqrt(0.125 / std::max(theta, 1e-12)), 0.5, 4.0));
-      return true;
-    }
-    ds *= std::clamp(0.5 * std::sqrt(0.125 / theta), 0.05, 0.5);
-  }
-  return false;
-}
-
-bool Sqp::past_fold_step(double& s, double ds, double& dw) {
-  jacobian(xfull_);  // the path's trial points left J at another point
-  hessians(xfull_, lambda_);
-  assemble(false);
-  dw = inertia_search(0.0);
-  const double s_new = std::max(0.0, s - ds);
-  Eigen::VectorXd dx, lp;
-  if (dw < 0 || !kkt_solve(-grad_, -(g_ - s_new * g0_), dx, lp)) return false;
-  x_ += dx;
-  lambda_ = lp;
-  set_point(xfull_, x_);
-  E_ = energy(xfull_);
-  constraints(xfull_, g_);
-  s = s_new;
-  return true;
 }
 
 // Phase 2, SQP on the problem itself (s = 0). No projected Hessians here: with them the
