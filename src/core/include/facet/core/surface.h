@@ -24,8 +24,9 @@ class SurfaceProjector {
     double distance = 0;
   };
   Hit project(const Vec3& q) const;
-  /// The same closest point, searched from `hint` (the hit of a nearby query): its distance
-  /// bounds the search from the start, which makes queries near earlier ones cheaper.
+  /// The same closest point, searched from `hint` (the hit of a nearby query): the closest
+  /// point on the hint's triangle bounds the search from the start, which makes queries near
+  /// earlier ones cheaper. A hint without a triangle gives the plain search.
   Hit project(const Vec3& q, const Hit& hint) const;
   double squared_distance(const Vec3& q) const;
 
