@@ -41,6 +41,12 @@ void expect_valid_paneling(const std::filesystem::path& model_path) {
   EXPECT_EQ(c.intersecting_pairs, 0);
 }
 
+/// `facet zome panel IN -o DIR/out.zome.json OPTIONS --quiet --report DIR/report.json`.
+CliResult run_panel(const std::filesystem::path& in, const std::filesystem::path& dir, const std::string& options) {
+  return run_cli("zome panel '" + in.string() + "' -o '" + (dir / "out.zome.json").string() + "' " + options +
+                 " --quiet --report '" + (dir / "report.json").string() + "'");
+}
+
 class FreeMode : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(FreeMode, CompleteValidDiskPaneling) {
@@ -159,11 +165,9 @@ TEST_P(CurvedPatch, CompleteWithoutHoles) {
   if (in.empty()) GTEST_SKIP() << "../shared/data/patches/" << GetParam() << " not found";
   TempDir tmp;
   const auto out = tmp / "out.zome.json";
-  const auto rep = tmp / "report.json";
-  const auto r = run_cli("zome panel '" + in.string() + "' -o '" + out.string() +
-                         "' --faces 40 --time-limit 600 --quiet --report '" + rep.string() + "'");
+  const auto r = run_panel(in, tmp.path(), "--faces 40 --time-limit 600");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto j = read_json(rep);
+  const auto j = read_json(tmp / "report.json");
   EXPECT_EQ(j["status"], "complete") << j.dump(1);
   EXPECT_EQ(j["result"]["growing"]["open_places"], 0);
   expect_valid_paneling(out);
@@ -204,13 +208,10 @@ TEST(ZomePanelRepair, TabuRingsBreakRepeatedDeadlocks) {
   if (in.empty()) GTEST_SKIP() << "../shared/data/patches/patch-01.off not found";
   TempDir tmp;
   auto run = [&](const std::string& option) {
-    const auto out = tmp / "out.zome.json";
-    const auto rep = tmp / "report.json";
-    const auto r = run_cli("zome panel '" + in.string() + "' -o '" + out.string() + "' --faces 150 --threads 1 " +
-                           option + " --quiet --report '" + rep.string() + "'");
+    const auto r = run_panel(in, tmp.path(), "--faces 150 --threads 1 " + option);
     EXPECT_EQ(r.exit_code, 0) << r.output;
-    if (option.empty()) expect_valid_paneling(out);
-    return read_json(rep);
+    if (option.empty()) expect_valid_paneling(tmp / "out.zome.json");
+    return read_json(tmp / "report.json");
   };
   const auto tabu = run("");
   const auto widen = run("--repair-tabu 0");
@@ -230,12 +231,10 @@ TEST(ZomePanelStatus, FrontClosedOverTheFingersIsNotComplete) {
   if (in.empty()) GTEST_SKIP() << "../shared/data/patches/hand_open.obj not found";
   TempDir tmp;
   const auto out = tmp / "out.zome.json";
-  const auto rep = tmp / "report.json";
-  const auto r = run_cli("zome panel '" + in.string() + "' -o '" + out.string() +
-                         "' --faces 400 --max-repairs-per-place 2 --threads 1 --quiet --report '" + rep.string() + "'");
+  const auto r = run_panel(in, tmp.path(), "--faces 400 --max-repairs-per-place 2 --threads 1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   expect_valid_paneling(out);
-  const auto j = read_json(rep);
+  const auto j = read_json(tmp / "report.json");
   const zome::ZomeModel m = zome::read_model(out);
   const PolyMesh s = read_mesh(in);
   const double b2 = zome::kPhi * zome::kPhi * m.transform.scale;
