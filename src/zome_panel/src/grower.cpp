@@ -93,9 +93,25 @@ double Grower::cost(int sides, const std::array<int, 4>& ids) {
   std::array<Vec3, 4> c;
   std::array<SurfaceProjector::Hit, 4> hits;
   for (int i = 0; i < sides; ++i) c[i] = nodes_[ids[i]].w, hits[i] = nodes_[ids[i]].hit;
-  const double v = panel_cost(projector_, sides, c, frame_.scale, options_.alpha, &hits);
+  std::array<EdgeHits, 4> edge;
+  for (int k = 0; k < sides; ++k) edge[k] = edge_hits(ids[k], ids[(k + 1) % sides]);
+  const double v = panel_cost(projector_, sides, c, frame_.scale, options_.alpha, hits, edge);
   cost_cache_.emplace(key, v);
   return v;
+}
+
+EdgeHits Grower::edge_hits(int a, int b) {
+  // Cached for the edge from its smaller node id; the samples' positions do not depend on
+  // the direction (edge_sample), so the hits of b -> a are those of a -> b swapped.
+  const bool flip = b < a;
+  const int lo = flip ? b : a, hi = flip ? a : b;
+  auto it = edge_samples_.find(edge_key(lo, hi));
+  if (it == edge_samples_.end()) {
+    const Node& l = nodes_[lo];
+    const Node& h = nodes_[hi];
+    it = edge_samples_.emplace(edge_key(lo, hi), edge_sample_hits(projector_, l.w, h.w, l.hit, h.hit)).first;
+  }
+  return flip ? EdgeHits{it->second[1], it->second[0]} : it->second;
 }
 
 namespace {
@@ -126,47 +142,53 @@ double panel_cost_at_corners(int sides, const std::array<Vec3, 4>& c, double b0,
   return combine_cost(close, orient, sides == 3 ? 10 : 16, b0, alpha);
 }
 
+EdgeHits edge_sample_hits(const SurfaceProjector& proj, const Vec3& a, const Vec3& b,
+                          const SurfaceProjector::Hit& ha, const SurfaceProjector::Hit& hb) {
+  return {proj.project(edge_sample(a, b), ha), proj.project(edge_sample(b, a), hb)};
+}
+
 double panel_cost(const SurfaceProjector& proj, int sides, const std::array<Vec3, 4>& c,
-                  double b0, double alpha, const std::array<SurfaceProjector::Hit, 4>* corner_hits) {
+                  double b0, double alpha, const std::array<SurfaceProjector::Hit, 4>& corner,
+                  const std::array<EdgeHits, 4>& edge) {
   // Regular samples: the order-3 barycentric lattice of a triangle (10 points), the 4 x 4
-  // bilinear lattice of a quad (16 points); the corners are samples.
+  // bilinear lattice of a quad (16 points): the corners, two samples inside each edge (the
+  // edge's, shared by the panels on it), the rest inside.
   const Vec3 n = panel_normal(sides, c);
-  std::array<SurfaceProjector::Hit, 4> corner;
-  for (int k = 0; k < sides; ++k) corner[k] = corner_hits ? (*corner_hits)[k] : proj.project(c[k]);
   double close = 0, orient = 0;
-  int count = 0;
   auto add = [&](const Vec3& p, const SurfaceProjector::Hit& hit) {
     close += (hit.point - p).squaredNorm();
     orient += (hit.normal - n).squaredNorm();
-    ++count;
   };
-  // Sample p with lattice weights w on the corners (out of 3 for a triangle, 9 for a quad): a
-  // corner itself, or searched from the sample before it (a lattice neighbour).
-  SurfaceProjector::Hit last = corner[0];
-  auto sample = [&](const Vec3& p, const std::array<int, 4>& w) {
-    const int k = int(std::max_element(w.begin(), w.begin() + sides) - w.begin());
-    if (w[k] == (sides == 3 ? 3 : 9)) {
-      last = corner[k];
-      add(c[k], last);
-    } else {
-      last = proj.project(p, last);
-      add(p, last);
-    }
-  };
+  for (int k = 0; k < sides; ++k) add(c[k], corner[k]);
+  for (int k = 0; k < sides; ++k) {
+    const Vec3& a = c[k];
+    const Vec3& b = c[(k + 1) % sides];
+    add(edge_sample(a, b), edge[k][0]);
+    add(edge_sample(b, a), edge[k][1]);
+  }
   if (sides == 3) {
-    for (int i = 0; i <= 3; ++i)
-      for (int j = 0; i + j <= 3; ++j)
-        sample((double(i) * c[0] + double(j) * c[1] + double(3 - i - j) * c[2]) / 3.0, {i, j, 3 - i - j, 0});
+    add((c[0] + c[1] + c[2]) / 3.0, proj.project((c[0] + c[1] + c[2]) / 3.0, edge[0][0]));
   } else {
-    for (int i = 0; i <= 3; ++i)
-      for (int j = 0; j <= 3; ++j) {
+    // (u, v) in {1/3, 2/3}^2, each searched from the edge sample next to it.
+    for (int i = 1; i <= 2; ++i)
+      for (int j = 1; j <= 2; ++j) {
         const double u = i / 3.0, v = j / 3.0;
-        // weights (in ninths) (1-u)(1-v), u(1-v), uv, (1-u)v
-        sample((1 - u) * (1 - v) * c[0] + u * (1 - v) * c[1] + u * v * c[2] + (1 - u) * v * c[3],
-               {(3 - i) * (3 - j), i * (3 - j), i * j, (3 - i) * j});
+        const Vec3 p = (1 - u) * (1 - v) * c[0] + u * (1 - v) * c[1] + u * v * c[2] + (1 - u) * v * c[3];
+        const SurfaceProjector::Hit& hint = j == 1 ? edge[0][i - 1] : edge[2][2 - i];
+        add(p, proj.project(p, hint));
       }
   }
-  return combine_cost(close, orient, count, b0, alpha);
+  return combine_cost(close, orient, sides == 3 ? 10 : 16, b0, alpha);
+}
+
+double panel_cost(const SurfaceProjector& proj, int sides, const std::array<Vec3, 4>& c,
+                  double b0, double alpha) {
+  std::array<SurfaceProjector::Hit, 4> corner;
+  for (int k = 0; k < sides; ++k) corner[k] = proj.project(c[k]);
+  std::array<EdgeHits, 4> edge;
+  for (int k = 0; k < sides; ++k)
+    edge[k] = edge_sample_hits(proj, c[k], c[(k + 1) % sides], corner[k], corner[(k + 1) % sides]);
+  return panel_cost(proj, sides, c, b0, alpha, corner, edge);
 }
 
 double Grower::front_angle(int prev, int v, int next) const {

@@ -35,13 +35,23 @@ inline std::vector<std::uint64_t> grid_cells(const detail::PanelGeom& g) {
   return out;
 }
 
+/// The sample inside an edge a third of the way from `near` to `far` (the same point whichever
+/// panel on the edge asks).
+inline Vec3 edge_sample(const Vec3& near, const Vec3& far) { return (2.0 * near + far) / 3.0; }
+/// The projections of an edge's two inner samples, edge_sample(a, b) then edge_sample(b, a),
+/// searched from the corners' hits.
+EdgeHits edge_sample_hits(const SurfaceProjector& proj, const Vec3& a, const Vec3& b,
+                          const SurfaceProjector::Hit& ha, const SurfaceProjector::Hit& hb);
 /// Cost(p, S) = (1 - alpha) E_close + alpha E_orient on regular samples (Section 10.2);
-/// b0 is the world length of the short blue strut. `corner_hits`: the corners' projections if
-/// known (the same as projecting them here); the other samples are searched from the nearest
-/// corner's.
+/// b0 is the world length of the short blue strut. `corner`: the corners' projections;
+/// `edge[k]`: edge_sample_hits of the edge from corner k to corner k + 1. The samples inside
+/// the panel are projected here.
 double panel_cost(const SurfaceProjector& proj, int sides, const std::array<Vec3, 4>& corners,
-                  double b0, double alpha,
-                  const std::array<SurfaceProjector::Hit, 4>* corner_hits = nullptr);
+                  double b0, double alpha, const std::array<SurfaceProjector::Hit, 4>& corner,
+                  const std::array<EdgeHits, 4>& edge);
+/// The same with every sample projected here.
+double panel_cost(const SurfaceProjector& proj, int sides, const std::array<Vec3, 4>& corners,
+                  double b0, double alpha);
 /// The part of panel_cost from the samples at the corners (projections `corner_hits`): a lower
 /// bound of the cost, all its terms being >= 0.
 double panel_cost_at_corners(int sides, const std::array<Vec3, 4>& corners, double b0, double alpha,

@@ -20,6 +20,7 @@ struct Candidate {
   int sides = 0;
   int type = 0;
   std::array<ZVec, 4> offset{};
+  std::array<int, 4> struts{-1, -1, -1, -1};  ///< Zome vector of the strut corner k -> k + 1
   Vec3 normal;
 };
 
@@ -33,7 +34,7 @@ const std::vector<std::vector<Candidate>>& candidate_table() {
         c.sides = L.sides;
         c.type = L.type;
         const auto corners = sys.panel_corners(L);
-        for (int i = 0; i < L.sides; ++i) c.offset[i] = corners[i];
+        for (int i = 0; i < L.sides; ++i) c.offset[i] = corners[i], c.struts[i] = L.edges[i];
         const auto n = zome::to_double(sys.vector(L.edges[0]).vector.cross(sys.vector(L.edges[1]).vector));
         c.normal = Vec3(n[0], n[1], n[2]).normalized();
         t[v].push_back(c);
@@ -76,10 +77,9 @@ bool Grower::edge_free(const State& st, int a, int b) const {
   return true;
 }
 
-bool Grower::slot_free(const State& st, int a, int b) const {
-  const zome::ZomeSystem& sys = zome::zome_system();
-  const int v = sys.find(nodes_[b].z - nodes_[a].z);
-  if (v < 0) return false;
+bool Grower::slot_free(const State& st, int a, int b, int v) const {
+  // v: the Zome vector b - a. A node's slot holds one strut: the slots of a and b this strut
+  // takes are free in Z and in the tentative panels, or hold this very strut.
   const int sa = v / 3, sb = zome::ZomeSystem::opposite(sa);
   auto it = slots_.find(slot_key(a, sa));
   if (it != slots_.end() && it->second != b) return false;
@@ -88,13 +88,9 @@ bool Grower::slot_free(const State& st, int a, int b) const {
   for (const PlacedPanel& p : st.panels)
     for (int i = 0; i < p.sides; ++i) {
       const int u = p.nodes[i], w = p.nodes[(i + 1) % p.sides];
-      for (const auto& [x, y] : {std::pair{u, w}, std::pair{w, u}}) {
-        if (x != a && x != b) continue;
-        const int vx = sys.find(nodes_[y].z - nodes_[x].z);
-        const int other = x == a ? b : a;
-        const int slot = x == a ? sa : sb;
-        if (vx / 3 == slot && y != other) return false;
-      }
+      const int su = p.struts[i] / 3, sw = zome::ZomeSystem::opposite(su);  // slots at u and w
+      if ((u == a && su == sa && w != b) || (u == b && su == sb && w != a)) return false;
+      if ((w == a && sw == sa && u != b) || (w == b && sw == sb && u != a)) return false;
     }
   return true;
 }
@@ -233,6 +229,7 @@ std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, in
     PlacedPanel p;
     p.sides = c.sides;
     p.type = c.type;
+    p.struts = c.struts;
     p.nodes[0] = y;
     p.nodes[1] = x;
     bool ok = true;
@@ -244,7 +241,7 @@ std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, in
     }
     for (int k = 0; k < c.sides && ok; ++k) {
       const int a = p.nodes[k], b = p.nodes[(k + 1) % c.sides];
-      ok = edge_free(st, a, b) && slot_free(st, a, b);
+      ok = edge_free(st, a, b) && slot_free(st, a, b, c.struts[k]);
       // Symmetry mode: a strut in Sigma has one panel in the half (the other is its mirror
       // image), so it is never grown onto from the half's side again.
       if (ok && symmetric_ && on_plane(a) && on_plane(b)) ok = edge_free(st, b, a);

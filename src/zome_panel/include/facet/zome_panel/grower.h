@@ -23,12 +23,18 @@ namespace detail {
 struct PanelGeom;
 }
 
+/// The projections of the two samples inside an edge (Section 10.2's regular samples).
+using EdgeHits = std::array<SurfaceProjector::Hit, 2>;
+
 /// A panel placed or to be placed: corner node ids (loop order), its type in P, its cost.
 struct PlacedPanel {
   int sides = 0;
   std::array<int, 4> nodes{-1, -1, -1, -1};
   int type = -1;
   double cost = 0;
+  /// Zome vector id of the strut from corner k to corner k + 1 (set for OptFill's tentative
+  /// panels; -1 elsewhere).
+  std::array<int, 4> struts{-1, -1, -1, -1};
 };
 
 /// Result of OptFill on one segment.
@@ -123,7 +129,8 @@ class Grower {
   void keep_cheapest(std::vector<PlacedPanel>& cands, const std::vector<char>& closes);
   bool used(const State& st, int node) const;  ///< in a placed or tentative panel
   bool edge_free(const State& st, int a, int b) const;
-  bool slot_free(const State& st, int a, int b) const;
+  /// The slots of a and b that the strut a -> b (Zome vector v) takes are free.
+  bool slot_free(const State& st, int a, int b, int v) const;
   bool intersects(const State& st, const detail::PanelGeom& g) const;
   void add_face(const PlacedPanel& p);
   void rebuild(const std::vector<int>& keep);
@@ -134,6 +141,8 @@ class Grower {
   /// their edges and touch it nowhere else; sorted face ids.
   std::vector<int> replay(const std::vector<int>& order, int seed) const;
   double penalty(const State& st) const;
+  /// edge_sample_hits of the edge a -> b, cached per edge.
+  EdgeHits edge_hits(int a, int b);
 
   const PolyMesh& surface_;
   const SurfaceProjector& projector_;
@@ -169,6 +178,7 @@ class Grower {
   };
   static CostKey loop_key(int sides, const std::array<int, 4>& nodes);
   std::unordered_map<CostKey, double, CostKeyHash> cost_cache_;
+  std::unordered_map<std::uint64_t, EdgeHits> edge_samples_;  ///< edge_key(lo, hi) -> hits
   std::unordered_set<CostKey, CostKeyHash> forbidden_;
 };
 
