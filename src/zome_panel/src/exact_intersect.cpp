@@ -86,31 +86,24 @@ bool sat_intersect(const PanelGeom& p, const PanelGeom& q) {
     return D3{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
   };
   auto ddot = [](const D3& a, const D3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
-  // Exact data relative to p's first corner keeps the golden coefficients small.
-  const ZVec o = p.z[0];
-  std::array<GVec, 4> pz, qz;
-  std::array<D3, 4> pd, qd;
-  for (int i = 0; i < p.sides; ++i) pz[i] = gv(p.z[i] - o), pd[i] = dsub(p.d[i], p.d[0]);
-  for (int i = 0; i < q.sides; ++i) qz[i] = gv(q.z[i] - o), qd[i] = dsub(q.d[i], p.d[0]);
-  std::array<GVec, 4> pe, qe;
-  std::array<D3, 4> pde, qde;
-  for (int i = 0; i < p.sides; ++i)
-    pe[i] = add(pz[(i + 1) % p.sides], neg(pz[i])),
-    pde[i] = dsub(pd[(i + 1) % p.sides], pd[i]);
-  for (int i = 0; i < q.sides; ++i)
-    qe[i] = add(qz[(i + 1) % q.sides], neg(qz[i])), qde[i] = dsub(qd[(i + 1) % q.sides], qd[i]);
-  const GVec np = zome::cross(pe[0], pe[1]), nq = zome::cross(qe[0], qe[1]);
+  // Doubles relative to p's first corner; the axes in the order of the exact ones below.
+  std::array<D3, 4> pd, qd, pde, qde;
+  for (int i = 0; i < p.sides; ++i) pd[i] = dsub(p.d[i], p.d[0]);
+  for (int i = 0; i < q.sides; ++i) qd[i] = dsub(q.d[i], p.d[0]);
+  for (int i = 0; i < p.sides; ++i) pde[i] = dsub(pd[(i + 1) % p.sides], pd[i]);
+  for (int i = 0; i < q.sides; ++i) qde[i] = dsub(qd[(i + 1) % q.sides], qd[i]);
   const D3 npd = dcross(pde[0], pde[1]), nqd = dcross(qde[0], qde[1]);
-  std::vector<std::pair<GVec, D3>> axes;
-  axes.reserve(2 + p.sides + q.sides + p.sides * q.sides);
-  axes.push_back({np, npd});
-  axes.push_back({nq, nqd});
-  for (int i = 0; i < p.sides; ++i) axes.push_back({zome::cross(np, pe[i]), dcross(npd, pde[i])});
-  for (int i = 0; i < q.sides; ++i) axes.push_back({zome::cross(nq, qe[i]), dcross(nqd, qde[i])});
+  std::array<D3, 2 + 4 + 4 + 16> dax;
+  int na = 0;
+  dax[na++] = npd;
+  dax[na++] = nqd;
+  for (int i = 0; i < p.sides; ++i) dax[na++] = dcross(npd, pde[i]);
+  for (int i = 0; i < q.sides; ++i) dax[na++] = dcross(nqd, qde[i]);
   for (int i = 0; i < p.sides; ++i)
-    for (int j = 0; j < q.sides; ++j) axes.push_back({zome::cross(pe[i], qe[j]), dcross(pde[i], qde[j])});
+    for (int j = 0; j < q.sides; ++j) dax[na++] = dcross(pde[i], qde[j]);
   // Double filter: separated by more than `margin` (rounding is ~1e-12 at these magnitudes).
-  for (const auto& [ag, ad] : axes) {
+  for (int a = 0; a < na; ++a) {
+    const D3& ad = dax[a];
     const double len = std::sqrt(ddot(ad, ad));
     if (!(len > 1e-6)) continue;
     double pmin = 1e300, pmax = -1e300, qmin = 1e300, qmax = -1e300;
@@ -124,7 +117,23 @@ bool sat_intersect(const PanelGeom& p, const PanelGeom& q) {
     }
     if (pmax < qmin - 1e-7 || qmax < pmin - 1e-7) return false;
   }
-  for (const auto& [ag, ad] : axes) {
+  // Exact data relative to p's first corner keeps the golden coefficients small.
+  const ZVec o = p.z[0];
+  std::array<GVec, 4> pz, qz, pe, qe;
+  for (int i = 0; i < p.sides; ++i) pz[i] = gv(p.z[i] - o);
+  for (int i = 0; i < q.sides; ++i) qz[i] = gv(q.z[i] - o);
+  for (int i = 0; i < p.sides; ++i) pe[i] = add(pz[(i + 1) % p.sides], neg(pz[i]));
+  for (int i = 0; i < q.sides; ++i) qe[i] = add(qz[(i + 1) % q.sides], neg(qz[i]));
+  const GVec np = zome::cross(pe[0], pe[1]), nq = zome::cross(qe[0], qe[1]);
+  std::vector<GVec> axes;
+  axes.reserve(std::size_t(na));
+  axes.push_back(np);
+  axes.push_back(nq);
+  for (int i = 0; i < p.sides; ++i) axes.push_back(zome::cross(np, pe[i]));
+  for (int i = 0; i < q.sides; ++i) axes.push_back(zome::cross(nq, qe[i]));
+  for (int i = 0; i < p.sides; ++i)
+    for (int j = 0; j < q.sides; ++j) axes.push_back(zome::cross(pe[i], qe[j]));
+  for (const GVec& ag : axes) {
     if (zome::is_zero(ag)) continue;
     Golden pmin = zome::dot(ag, pz[0]), pmax = pmin, qmin = zome::dot(ag, qz[0]), qmax = qmin;
     for (int i = 1; i < p.sides; ++i) {

@@ -131,13 +131,22 @@ double combine_cost(double close, double orient, int count, double b0, double al
 
 }  // namespace
 
-double panel_cost_at_corners(int sides, const std::array<Vec3, 4>& c, double b0, double alpha,
-                             const std::array<SurfaceProjector::Hit, 4>& corner_hits) {
+double panel_cost_lower_bound(int sides, const std::array<Vec3, 4>& c, double b0, double alpha,
+                              const std::array<SurfaceProjector::Hit, 4>& corner_hits,
+                              const std::array<const EdgeHits*, 4>& edge) {
   const Vec3 n = panel_normal(sides, c);
   double close = 0, orient = 0;
   for (int k = 0; k < sides; ++k) {
     close += (corner_hits[k].point - c[k]).squaredNorm();
     orient += (corner_hits[k].normal - n).squaredNorm();
+  }
+  for (int k = 0; k < sides; ++k) {
+    if (!edge[k]) continue;
+    const Vec3& a = c[k];
+    const Vec3& b = c[(k + 1) % sides];
+    close += ((*edge[k])[0].point - edge_sample(a, b)).squaredNorm() +
+             ((*edge[k])[1].point - edge_sample(b, a)).squaredNorm();
+    orient += ((*edge[k])[0].normal - n).squaredNorm() + ((*edge[k])[1].normal - n).squaredNorm();
   }
   return combine_cost(close, orient, sides == 3 ? 10 : 16, b0, alpha);
 }

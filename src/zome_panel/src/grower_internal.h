@@ -52,10 +52,11 @@ double panel_cost(const SurfaceProjector& proj, int sides, const std::array<Vec3
 /// The same with every sample projected here.
 double panel_cost(const SurfaceProjector& proj, int sides, const std::array<Vec3, 4>& corners,
                   double b0, double alpha);
-/// The part of panel_cost from the samples at the corners (projections `corner_hits`): a lower
-/// bound of the cost, all its terms being >= 0.
-double panel_cost_at_corners(int sides, const std::array<Vec3, 4>& corners, double b0, double alpha,
-                             const std::array<SurfaceProjector::Hit, 4>& corner_hits);
+/// The part of panel_cost from the samples at the corners (projections `corner_hits`) and on
+/// the edges k with `edge[k]` given: a lower bound of the cost, all its terms being >= 0.
+double panel_cost_lower_bound(int sides, const std::array<Vec3, 4>& corners, double b0, double alpha,
+                              const std::array<SurfaceProjector::Hit, 4>& corner_hits,
+                              const std::array<const EdgeHits*, 4>& edge);
 
 struct Grower::Node {
   zome::ZVec z;

@@ -21,13 +21,21 @@ struct Candidate {
   int type = 0;
   std::array<ZVec, 4> offset{};
   std::array<int, 4> struts{-1, -1, -1, -1};  ///< Zome vector of the strut corner k -> k + 1
+  std::array<int, 4> offset_id{-1, -1, -1, -1};  ///< offset[k]'s index among all tables' offsets
   Vec3 normal;
 };
 
-const std::vector<std::vector<Candidate>>& candidate_table() {
-  static const std::vector<std::vector<Candidate>> table = [] {
+struct CandidateTable {
+  std::vector<std::vector<Candidate>> by_vector;  ///< Panels(d, l) by Zome vector id
+  int offsets = 0;                                ///< distinct offsets of corners 2 and 3
+};
+
+const CandidateTable& candidate_table() {
+  static const CandidateTable table = [] {
     const zome::ZomeSystem& sys = zome::zome_system();
-    std::vector<std::vector<Candidate>> t(zome::kZomeVectorCount);
+    CandidateTable t;
+    t.by_vector.resize(zome::kZomeVectorCount);
+    std::unordered_map<ZVec, int, zome::ZVecHash> ids;
     for (int v = 0; v < zome::kZomeVectorCount; ++v)
       for (const zome::PanelLoop& L : sys.panels(v / 3, v % 3)) {
         Candidate c;
@@ -35,10 +43,12 @@ const std::vector<std::vector<Candidate>>& candidate_table() {
         c.type = L.type;
         const auto corners = sys.panel_corners(L);
         for (int i = 0; i < L.sides; ++i) c.offset[i] = corners[i], c.struts[i] = L.edges[i];
+        for (int i = 2; i < L.sides; ++i) c.offset_id[i] = ids.emplace(corners[i], int(ids.size())).first->second;
         const auto n = zome::to_double(sys.vector(L.edges[0]).vector.cross(sys.vector(L.edges[1]).vector));
         c.normal = Vec3(n[0], n[1], n[2]).normalized();
-        t[v].push_back(c);
+        t.by_vector[v].push_back(c);
       }
+    t.offsets = int(ids.size());
     return t;
   }();
   return table;
@@ -203,6 +213,16 @@ Filling Grower::opt_fill(std::size_t first, int inner) {
   return s.best;
 }
 
+int Grower::node_near(int y, int offset_id, const ZVec& offset) {
+  // Front nodes ask for the same corners many times: a table per node, by the offset's index.
+  if (near_.size() <= std::size_t(y)) near_.resize(nodes_.size());
+  std::vector<int>& t = near_[std::size_t(y)];
+  if (t.empty()) t.assign(std::size_t(candidate_table().offsets), -1);
+  int& v = t[std::size_t(offset_id)];
+  if (v < 0) v = node(nodes_[y].z + offset);  // node() does not touch near_
+  return v;
+}
+
 bool Grower::used(const State& st, int v) const {
   if (nodes_[v].faces > 0) return true;
   for (const PlacedPanel& p : st.panels)
@@ -219,9 +239,8 @@ std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, in
   auto in_use = [&](int v) { return used(st, v); };
   // Panels(s) on the active strut (x -> y): the loops y -> x -> c2 (-> c3).
   std::vector<PlacedPanel> cands;
-  const ZVec zy = nodes_[y].z;
   const Vec3 ny = nodes_[y].normal, nx = nodes_[x].normal;
-  for (const Candidate& c : candidate_table()[vid]) {
+  for (const Candidate& c : candidate_table().by_vector[vid]) {
     // The panel's normal near the surface normal at either end of the active strut (one end
     // may project onto another sheet of a strongly curved S).
     const Vec3 cn = rotate(frame_.rotation, c.normal);
@@ -234,7 +253,7 @@ std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, in
     p.nodes[1] = x;
     bool ok = true;
     for (int k = 2; k < c.sides && ok; ++k) {
-      const int v = node(zy + c.offset[k]);
+      const int v = node_near(y, c.offset_id[k], c.offset[k]);
       p.nodes[k] = v;
       if (in_use(v)) ok = std::find(st.front.begin(), st.front.end(), v) != st.front.end();
       else ok = nodes_[v].G > s.min_g;  // pruning of "inward" panels by arrival time
@@ -291,9 +310,23 @@ double Grower::cost_lower_bound(int sides, const std::array<int, 4>& ids) const 
   if (it != cost_cache_.end()) return it->second;
   std::array<Vec3, 4> c;
   std::array<SurfaceProjector::Hit, 4> hits;
-  for (int i = 0; i < sides; ++i) c[i] = nodes_[ids[i]].w, hits[i] = nodes_[ids[i]].hit;
-  // The corner terms of panel_cost, less a rounding margin (the cost sums them in another order).
-  return (1 - 1e-9) * panel_cost_at_corners(sides, c, frame_.scale, options_.alpha, hits);
+  std::array<EdgeHits, 4> flipped;
+  std::array<const EdgeHits*, 4> edge{};  // the edges whose samples are projected already
+  for (int i = 0; i < sides; ++i) {
+    c[i] = nodes_[ids[i]].w, hits[i] = nodes_[ids[i]].hit;
+    const int a = ids[i], b = ids[(i + 1) % sides];
+    auto e = edge_samples_.find(edge_key(std::min(a, b), std::max(a, b)));
+    if (e == edge_samples_.end()) continue;
+    if (a < b) {
+      edge[i] = &e->second;
+    } else {
+      flipped[i] = {e->second[1], e->second[0]};
+      edge[i] = &flipped[i];
+    }
+  }
+  // The terms of panel_cost at the corners and those edges, less a rounding margin (the cost
+  // sums them in another order).
+  return (1 - 1e-9) * panel_cost_lower_bound(sides, c, frame_.scale, options_.alpha, hits, edge);
 }
 
 bool Grower::one_chain(const std::vector<int>& front) const {

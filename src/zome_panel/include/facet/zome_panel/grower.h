@@ -121,12 +121,15 @@ class Grower {
   /// those that do not reach a node of Z, only the ones that can be among the `branching`
   /// cheapest (by cost_lower_bound), which are all recurse() tries of them.
   std::vector<PlacedPanel> candidates(const Search& s, const State& st, int x, int y);
-  /// A lower bound of cost(): the cost's terms at the panel's corners alone (their
-  /// projections are the nodes'), or the cost if it is cached.
+  /// A lower bound of cost(): the cost's terms at the panel's corners (their projections are
+  /// the nodes') and on its edges whose samples are projected already, or the cost if it is
+  /// cached.
   double cost_lower_bound(int sides, const std::array<int, 4>& nodes) const;
   /// Keeps of `cands` (each flagged whether it reaches a node of Z) those recurse() can try
   /// and gives them their costs; see candidates().
   void keep_cheapest(std::vector<PlacedPanel>& cands, const std::vector<char>& closes);
+  /// node(position(y) + offset), where offset_id is offset's index in OptFill's panel table.
+  int node_near(int y, int offset_id, const zome::ZVec& offset);
   bool used(const State& st, int node) const;  ///< in a placed or tentative panel
   bool edge_free(const State& st, int a, int b) const;
   /// The slots of a and b that the strut a -> b (Zome vector v) takes are free.
@@ -151,6 +154,7 @@ class Grower {
   PanelOptions options_;
   std::vector<Node> nodes_;
   std::unordered_map<zome::ZVec, int, zome::ZVecHash> node_index_;
+  std::vector<std::vector<int>> near_;  ///< node_near()'s tables, per front node
   std::vector<Face> faces_;
   std::unordered_map<std::uint64_t, int> halfedges_;  ///< (a, b) -> face
   std::unordered_map<std::uint64_t, int> slots_;      ///< (node, slot) -> other node
