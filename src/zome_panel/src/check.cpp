@@ -7,6 +7,7 @@
 #include <CGAL/intersections.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -150,6 +151,32 @@ void check_disk(const zome::ZomeModel& m, PanelingCheck& r, Issues& is) {
            std::to_string(r.euler_characteristic));
 }
 
+/// The triangles (double coordinates of exact points) lie apart by a plane of one of them:
+/// every corner of the other is more than a safe margin (1e-9 of the triangles' size, far
+/// above the rounding of the coordinates) on one side of it. Triangles that touch never pass.
+bool apart_in_doubles(const std::array<std::array<double, 3>, 3>& t, const std::array<std::array<double, 3>, 3>& u) {
+  auto side = [](const std::array<std::array<double, 3>, 3>& a, const std::array<std::array<double, 3>, 3>& b) {
+    std::array<double, 3> e1{}, e2{};
+    double size = 0;
+    for (int c = 0; c < 3; ++c) {
+      e1[c] = a[1][c] - a[0][c], e2[c] = a[2][c] - a[0][c];
+      size = std::max({size, std::abs(e1[c]), std::abs(e2[c])});
+    }
+    const std::array<double, 3> n{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                                  e1[0] * e2[1] - e1[1] * e2[0]};
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(len > 1e-12 * size * size)) return false;
+    int above = 0, below = 0;
+    for (const auto& q : b) {
+      const double d = ((q[0] - a[0][0]) * n[0] + (q[1] - a[0][1]) * n[1] + (q[2] - a[0][2]) * n[2]) / len;
+      above += d > 1e-9 * size;
+      below += d < -1e-9 * size;
+    }
+    return above == 3 || below == 3;
+  };
+  return side(t, u) || side(u, t);
+}
+
 /// All pairs of faces with overlapping boxes, split into triangles, intersected exactly.
 void check_intersections(const zome::ZomeModel& m, const std::vector<P3>& pts,
                          const std::vector<std::array<double, 3>>& dpts, PanelingCheck& r, Issues& is) {
@@ -200,6 +227,8 @@ void check_intersections(const zome::ZomeModel& m, const std::vector<P3>& pts,
         const T3 t1(pts[ta[0]], pts[ta[1]], pts[ta[2]]);
         for (const auto& tb : triangles(B)) {
           if (bad) break;
+          if (apart_in_doubles({dpts[ta[0]], dpts[ta[1]], dpts[ta[2]]}, {dpts[tb[0]], dpts[tb[1]], dpts[tb[2]]}))
+            continue;
           const T3 t2(pts[tb[0]], pts[tb[1]], pts[tb[2]]);
           if (!CGAL::do_intersect(t1, t2)) continue;
           if (shared_nodes.empty()) {
