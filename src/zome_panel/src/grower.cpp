@@ -285,12 +285,27 @@ void Grower::add_face(const PlacedPanel& p) {
     const int a = p.nodes[i], b = p.nodes[(i + 1) % p.sides];
     halfedges_[edge_key(a, b)] = id;
     const int v = zome::zome_system().find(nodes_[b].z - nodes_[a].z);
-    slots_[slot_key(a, v / 3)] = b;
-    slots_[slot_key(b, zome::ZomeSystem::opposite(v / 3))] = a;
+    set_slot(a, v / 3, b);
+    set_slot(b, zome::ZomeSystem::opposite(v / 3), a);
     nodes_[a].faces += 1;
   }
   for (const auto key : grid_cells(f.geom)) grid_[key].push_back(id);
   faces_.push_back(std::move(f));
+}
+
+int Grower::slot_at(int node, int slot) const {
+  const int row = nodes_[node].slot_row;
+  return row < 0 ? -1 : slot_rows_[std::size_t(row)][std::size_t(slot)];
+}
+
+void Grower::set_slot(int node, int slot, int other) {
+  Node& n = nodes_[node];
+  if (n.slot_row < 0) {
+    n.slot_row = int(slot_rows_.size());
+    slot_rows_.emplace_back();
+    slot_rows_.back().fill(-1);
+  }
+  slot_rows_[std::size_t(n.slot_row)][std::size_t(slot)] = other;
 }
 
 void Grower::start(const PlacedPanel& p) {
@@ -332,9 +347,9 @@ void Grower::rebuild(const std::vector<int>& keep) {
   std::vector<Face> old;
   old.swap(faces_);
   halfedges_.clear();
-  slots_.clear();
+  slot_rows_.clear();
   grid_.clear();
-  for (Node& n : nodes_) n.faces = 0;
+  for (Node& n : nodes_) n.faces = 0, n.slot_row = -1;
   for (int f : keep) add_face(old[f].panel);
   front_ = boundary_cycle(halfedges_);
 }
@@ -342,9 +357,9 @@ void Grower::rebuild(const std::vector<int>& keep) {
 void Grower::restore(const std::vector<PlacedPanel>& panels) {
   faces_.clear();
   halfedges_.clear();
-  slots_.clear();
+  slot_rows_.clear();
   grid_.clear();
-  for (Node& n : nodes_) n.faces = 0;
+  for (Node& n : nodes_) n.faces = 0, n.slot_row = -1;
   for (const PlacedPanel& p : panels) add_face(p);
   front_ = boundary_cycle(halfedges_);
 }

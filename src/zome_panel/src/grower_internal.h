@@ -12,9 +12,6 @@ namespace facet::zome_panel {
 inline std::uint64_t edge_key(int a, int b) {
   return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
 }
-inline std::uint64_t slot_key(int node, int slot) {
-  return std::uint64_t(std::uint32_t(node)) * 64u + std::uint32_t(slot);
-}
 
 /// Cell size of the face grid in Zome units: a little more than the longest strut
 /// (b2 = phi^2 = 2.618).
@@ -68,6 +65,7 @@ struct Grower::Node {
   bool outside = false;
   int side = 1;    ///< symmetry mode: sign of dot(z, plane normal), exact
   int faces = 0;   ///< committed faces with this corner
+  int slot_row = -1;  ///< its row in Grower::slot_rows_ once a strut of Z ends here
 };
 
 struct Grower::Face {

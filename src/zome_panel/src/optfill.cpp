@@ -79,8 +79,9 @@ Vec3 rotate(const std::array<double, 9>& R, const Vec3& v) {
 
 }  // namespace
 
-bool Grower::edge_free(const State& st, int a, int b) const {
-  if (halfedges_.count(edge_key(a, b))) return false;
+bool Grower::edge_free(const State& st, int a, int b, int v) const {
+  // A half-edge a -> b of Z needs the strut a - b, which takes a's slot v / 3.
+  if (slot_at(a, v / 3) == b && halfedges_.count(edge_key(a, b))) return false;
   for (const PlacedPanel& p : st.panels)
     for (int i = 0; i < p.sides; ++i)
       if (p.nodes[i] == a && p.nodes[(i + 1) % p.sides] == b) return false;
@@ -91,10 +92,8 @@ bool Grower::slot_free(const State& st, int a, int b, int v) const {
   // v: the Zome vector b - a. A node's slot holds one strut: the slots of a and b this strut
   // takes are free in Z and in the tentative panels, or hold this very strut.
   const int sa = v / 3, sb = zome::ZomeSystem::opposite(sa);
-  auto it = slots_.find(slot_key(a, sa));
-  if (it != slots_.end() && it->second != b) return false;
-  it = slots_.find(slot_key(b, sb));
-  if (it != slots_.end() && it->second != a) return false;
+  const int at_a = slot_at(a, sa), at_b = slot_at(b, sb);
+  if ((at_a >= 0 && at_a != b) || (at_b >= 0 && at_b != a)) return false;
   for (const PlacedPanel& p : st.panels)
     for (int i = 0; i < p.sides; ++i) {
       const int u = p.nodes[i], w = p.nodes[(i + 1) % p.sides];
@@ -260,10 +259,10 @@ std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, in
     }
     for (int k = 0; k < c.sides && ok; ++k) {
       const int a = p.nodes[k], b = p.nodes[(k + 1) % c.sides];
-      ok = edge_free(st, a, b) && slot_free(st, a, b, c.struts[k]);
+      ok = edge_free(st, a, b, c.struts[k]) && slot_free(st, a, b, c.struts[k]);
       // Symmetry mode: a strut in Sigma has one panel in the half (the other is its mirror
       // image), so it is never grown onto from the half's side again.
-      if (ok && symmetric_ && on_plane(a) && on_plane(b)) ok = edge_free(st, b, a);
+      if (ok && symmetric_ && on_plane(a) && on_plane(b)) ok = edge_free(st, b, a, zome::ZomeSystem::negated(c.struts[k]));
     }
     if (ok && !forbidden_.empty() && forbidden_.count(loop_key(p.sides, p.nodes))) ok = false;
     if (ok && symmetry_ok(p)) cands.push_back(p);

@@ -131,7 +131,11 @@ class Grower {
   /// node(position(y) + offset), where offset_id is offset's index in OptFill's panel table.
   int node_near(int y, int offset_id, const zome::ZVec& offset);
   bool used(const State& st, int node) const;  ///< in a placed or tentative panel
-  bool edge_free(const State& st, int a, int b) const;
+  /// No panel of Z or of the tentative ones has the half-edge a -> b (Zome vector v).
+  bool edge_free(const State& st, int a, int b, int v) const;
+  /// The node at the other end of the strut of Z in node's slot, or -1.
+  int slot_at(int node, int slot) const;
+  void set_slot(int node, int slot, int other);
   /// The slots of a and b that the strut a -> b (Zome vector v) takes are free.
   bool slot_free(const State& st, int a, int b, int v) const;
   bool intersects(const State& st, const detail::PanelGeom& g) const;
@@ -157,7 +161,7 @@ class Grower {
   std::vector<std::vector<int>> near_;  ///< node_near()'s tables, per front node
   std::vector<Face> faces_;
   std::unordered_map<std::uint64_t, int> halfedges_;  ///< (a, b) -> face
-  std::unordered_map<std::uint64_t, int> slots_;      ///< (node, slot) -> other node
+  std::vector<std::array<int, zome::kSlotCount>> slot_rows_;  ///< per node with a strut: slot -> other node
   std::unordered_map<std::uint64_t, std::vector<int>> grid_;  ///< cell -> faces
   std::vector<int> front_;
   bool symmetric_ = false;
