@@ -151,30 +151,34 @@ void check_disk(const zome::ZomeModel& m, PanelingCheck& r, Issues& is) {
            std::to_string(r.euler_characteristic));
 }
 
-/// The triangles (double coordinates of exact points) lie apart by a plane of one of them:
-/// every corner of the other is more than a safe margin (1e-9 of the triangles' size, far
-/// above the rounding of the coordinates) on one side of it. Triangles that touch never pass.
-bool apart_in_doubles(const std::array<std::array<double, 3>, 3>& t, const std::array<std::array<double, 3>, 3>& u) {
-  auto side = [](const std::array<std::array<double, 3>, 3>& a, const std::array<std::array<double, 3>, 3>& b) {
-    std::array<double, 3> e1{}, e2{};
-    double size = 0;
-    for (int c = 0; c < 3; ++c) {
-      e1[c] = a[1][c] - a[0][c], e2[c] = a[2][c] - a[0][c];
-      size = std::max({size, std::abs(e1[c]), std::abs(e2[c])});
-    }
-    const std::array<double, 3> n{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                                  e1[0] * e2[1] - e1[1] * e2[0]};
-    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if (!(len > 1e-12 * size * size)) return false;
-    int above = 0, below = 0;
-    for (const auto& q : b) {
-      const double d = ((q[0] - a[0][0]) * n[0] + (q[1] - a[0][1]) * n[1] + (q[2] - a[0][2]) * n[2]) / len;
-      above += d > 1e-9 * size;
-      below += d < -1e-9 * size;
-    }
-    return above == 3 || below == 3;
-  };
-  return side(t, u) || side(u, t);
+using D3 = std::array<double, 3>;
+
+/// The corners of triangle `b` that are not corners of `a` (by node id) lie more than a safe
+/// margin (1e-9 of a's size, far above the rounding of the double coordinates of the exact
+/// points) on one side of a's plane. Then b meets a's plane, and so a, only in the convex hull
+/// of their shared corners: nowhere, a shared corner or a shared segment.
+bool meets_only_in_shared_corners(const std::array<int, 3>& a, const std::array<int, 3>& b,
+                                  const std::vector<D3>& dpts) {
+  D3 e1{}, e2{};
+  double size = 0;
+  for (int c = 0; c < 3; ++c) {
+    e1[c] = dpts[a[1]][c] - dpts[a[0]][c], e2[c] = dpts[a[2]][c] - dpts[a[0]][c];
+    size = std::max({size, std::abs(e1[c]), std::abs(e2[c])});
+  }
+  const D3 n{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (!(len > 1e-12 * size * size)) return false;
+  int above = 0, below = 0, others = 0;
+  for (int v : b) {
+    if (std::find(a.begin(), a.end(), v) != a.end()) continue;
+    ++others;
+    const D3& q = dpts[v];
+    const double d = ((q[0] - dpts[a[0]][0]) * n[0] + (q[1] - dpts[a[0]][1]) * n[1] +
+                      (q[2] - dpts[a[0]][2]) * n[2]) / len;
+    above += d > 1e-9 * size;
+    below += d < -1e-9 * size;
+  }
+  return others > 0 && (above == others || below == others);
 }
 
 /// All pairs of faces with overlapping boxes, split into triangles, intersected exactly.
@@ -222,13 +226,28 @@ void check_intersections(const zome::ZomeModel& m, const std::vector<P3>& pts,
           if ((u == x && w == y) || (u == y && w == x)) shared_edges.push_back(S3(pts[u], pts[w]));
         }
       }
+      auto is_shared_strut = [&](int u, int w) {
+        auto strut_of = [&](const std::vector<int>& f) {
+          for (std::size_t i = 0; i < f.size(); ++i) {
+            const int x = f[i], y = f[(i + 1) % f.size()];
+            if ((x == u && y == w) || (x == w && y == u)) return true;
+          }
+          return false;
+        };
+        return strut_of(A) && strut_of(B);
+      };
       bool bad = false;
       for (const auto& ta : triangles(A)) {
         const T3 t1(pts[ta[0]], pts[ta[1]], pts[ta[2]]);
         for (const auto& tb : triangles(B)) {
           if (bad) break;
-          if (apart_in_doubles({dpts[ta[0]], dpts[ta[1]], dpts[ta[2]]}, {dpts[tb[0]], dpts[tb[1]], dpts[tb[2]]}))
-            continue;
+          if (meets_only_in_shared_corners(ta, tb, dpts) || meets_only_in_shared_corners(tb, ta, dpts)) {
+            // Allowed unless two shared corners span a segment that is not a shared strut.
+            std::vector<int> common;
+            for (int v : ta)
+              if (std::find(tb.begin(), tb.end(), v) != tb.end()) common.push_back(v);
+            if (common.size() < 2 || is_shared_strut(common[0], common[1])) continue;
+          }
           const T3 t2(pts[tb[0]], pts[tb[1]], pts[tb[2]]);
           if (!CGAL::do_intersect(t1, t2)) continue;
           if (shared_nodes.empty()) {
