@@ -222,5 +222,65 @@ TEST(PanelCost, CachedCostEqualsDirectEvaluation) {
   EXPECT_GT(compared, 300);
 }
 
+TEST(PanelCost, EqualsThePlainLatticeEvaluation) {
+  // Section 10.2's cost written out here: the order-3 barycentric lattice of a triangle, the
+  // 4 x 4 bilinear lattice of a quad, each sample projected by the plain closest-point search
+  // (no hints, no shared edge samples), (1 - alpha) E_close + alpha E_orient. The frame is
+  // off the mesh's mirror planes: a sample on one can have two closest points (mirror images
+  // with different normals), which the searches may pick differently.
+  const PolyMesh mesh = generate::hemisphere(10);
+  const SurfaceProjector proj(mesh);
+  const GrowingField field = harmonic_field(mesh, harmonic_center(mesh));
+  zome::Similarity frame;
+  frame.scale = 0.15;
+  frame.translation = {0.0123, 0.0371, 1};
+  PanelOptions options;
+  Grower g(mesh, proj, field, frame, options);
+  const zome::ZomeSystem& sys = zome::zome_system();
+  auto plain = [&](int sides, const std::array<Vec3, 4>& c) {
+    std::vector<Vec3> samples;
+    if (sides == 3) {
+      for (int i = 0; i <= 3; ++i)
+        for (int j = 0; i + j <= 3; ++j) samples.push_back((i * c[0] + j * c[1] + (3 - i - j) * c[2]) / 3.0);
+    } else {
+      for (int i = 0; i <= 3; ++i)
+        for (int j = 0; j <= 3; ++j) {
+          const double u = i / 3.0, v = j / 3.0;
+          samples.push_back((1 - u) * (1 - v) * c[0] + u * (1 - v) * c[1] + u * v * c[2] + (1 - u) * v * c[3]);
+        }
+    }
+    const Vec3 n = (sides == 3 ? (c[1] - c[0]).cross(c[2] - c[0]) : (c[2] - c[0]).cross(c[3] - c[1])).normalized();
+    double close = 0, orient = 0;
+    for (const Vec3& q : samples) {
+      const auto hit = proj.project(q);
+      close += (hit.point - q).squaredNorm();
+      orient += (hit.normal - n).squaredNorm();
+    }
+    const double m = double(samples.size());
+    return (1 - options.alpha) * close / (m * frame.scale * frame.scale) + options.alpha * orient / (4 * m);
+  };
+  int compared = 0;
+  for (int v = 1; v < zome::kZomeVectorCount; v += 5)
+    for (const auto& L : sys.panels(v / 3, v % 3)) {
+      const auto nz = zome::to_double(sys.vector(L.edges[0]).vector.cross(sys.vector(L.edges[1]).vector));
+      if (Vec3(nz[0], nz[1], nz[2]).normalized()[2] < 0.3) continue;
+      // Two placements: at the origin and one short strut away (panels then share edges).
+      for (const zome::ZVec& o : {zome::ZVec(), sys.vector(zome::ZomeSystem::vector_id(4, 1)).vector}) {
+        const auto z = sys.panel_corners(L, o);
+        std::array<int, 4> ids{-1, -1, -1, -1};
+        std::array<Vec3, 4> w;
+        for (int k = 0; k < L.sides; ++k) {
+          ids[k] = g.node(z[k]);
+          const auto p = frame.apply(z[k]);
+          w[k] = Vec3(p[0], p[1], p[2]);
+        }
+        const double expected = plain(L.sides, w);
+        EXPECT_NEAR(g.cost(L.sides, ids), expected, 1e-12 * (1 + expected));
+        ++compared;
+      }
+    }
+  EXPECT_GT(compared, 300);
+}
+
 }  // namespace
 }  // namespace facet::zome_panel
