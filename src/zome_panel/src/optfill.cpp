@@ -238,8 +238,11 @@ std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, in
   auto in_use = [&](int v) { return used(st, v); };
   // Panels(s) on the active strut (x -> y): the loops y -> x -> c2 (-> c3).
   std::vector<PlacedPanel> cands;
+  std::vector<int> table_index;  // of each candidate in Panels(s)
   const Vec3 ny = nodes_[y].normal, nx = nodes_[x].normal;
-  for (const Candidate& c : candidate_table().by_vector[vid]) {
+  const std::vector<Candidate>& panels = candidate_table().by_vector[vid];
+  for (std::size_t ci = 0; ci < panels.size(); ++ci) {
+    const Candidate& c = panels[ci];
     // The panel's normal near the surface normal at either end of the active strut (one end
     // may project onto another sheet of a strongly curved S).
     const Vec3 cn = rotate(frame_.rotation, c.normal);
@@ -265,16 +268,34 @@ std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, in
       if (ok && symmetric_ && on_plane(a) && on_plane(b)) ok = edge_free(st, b, a, zome::ZomeSystem::negated(c.struts[k]));
     }
     if (ok && !forbidden_.empty() && forbidden_.count(loop_key(p.sides, p.nodes))) ok = false;
-    if (ok && symmetry_ok(p)) cands.push_back(p);
+    if (ok && symmetry_ok(p)) {
+      cands.push_back(p);
+      table_index.push_back(int(ci));
+    }
   }
   std::vector<char> closes(cands.size(), 0);
   for (std::size_t i = 0; i < cands.size(); ++i)
     for (int k = 2; k < cands[i].sides; ++k) closes[i] = closes[i] || in_use(cands[i].nodes[k]);
-  keep_cheapest(cands, closes);
+  keep_cheapest(cands, closes, strut_costs(y, vid, panels.size()), table_index);
   return cands;
 }
 
-void Grower::keep_cheapest(std::vector<PlacedPanel>& cands, const std::vector<char>& closes) {
+std::vector<double>& Grower::strut_costs(int y, int vid, std::size_t panels) {
+  // A pure accelerator (the costs stay in cost_cache_): emptied when it holds more than
+  // 2^23 numbers (64 MB), which bounds its memory on long runs.
+  const std::uint64_t key = std::uint64_t(y) * zome::kZomeVectorCount + std::uint64_t(vid);
+  auto it = strut_costs_.find(key);
+  if (it != strut_costs_.end()) return it->second;
+  if (strut_cost_numbers_ + 2 * panels > (std::size_t(1) << 23)) {
+    strut_costs_.clear();
+    strut_cost_numbers_ = 0;
+  }
+  strut_cost_numbers_ += 2 * panels;
+  return strut_costs_.emplace(key, std::vector<double>(2 * panels, -1)).first->second;
+}
+
+void Grower::keep_cheapest(std::vector<PlacedPanel>& cands, const std::vector<char>& closes,
+                           std::vector<double>& known, const std::vector<int>& table_index) {
   // recurse() tries the `branching` cheapest panels and every panel that reaches a node of Z.
   // A panel of the others whose lower bound exceeds the branching-th cheapest cost computed so
   // far cannot be among the cheapest: it is dropped without computing its samples' projections
@@ -282,8 +303,12 @@ void Grower::keep_cheapest(std::vector<PlacedPanel>& cands, const std::vector<ch
   const std::size_t keep = std::size_t(options_.branching);
   std::vector<char> take(cands.size(), 0);
   std::priority_queue<double> cheapest;  // the `keep` smallest costs so far (max on top)
+  // known[2 j] a lower bound of panel j of Panels(s) on this strut, known[2 j + 1] its cost
+  // (-1 until computed): one lookup per strut instead of one per panel.
   auto computed = [&](std::size_t i) {
-    cands[i].cost = cost(cands[i].sides, cands[i].nodes);  // cached per panel
+    double& c = known[2 * std::size_t(table_index[i]) + 1];
+    if (c < 0) c = cost(cands[i].sides, cands[i].nodes);  // also cached per panel
+    cands[i].cost = c;
     take[i] = 1;
     cheapest.push(cands[i].cost);
     if (cheapest.size() > keep) cheapest.pop();
@@ -291,7 +316,13 @@ void Grower::keep_cheapest(std::vector<PlacedPanel>& cands, const std::vector<ch
   std::vector<std::pair<double, std::size_t>> open;  // (lower bound, index) of the others
   for (std::size_t i = 0; i < cands.size(); ++i) {
     if (closes[i]) computed(i);
-    else open.push_back({cost_lower_bound(cands[i].sides, cands[i].nodes), i});
+    else {
+      const std::size_t j = 2 * std::size_t(table_index[i]);
+      // A bound once computed stays a bound (the cost does not change); the cost is one too.
+      if (known[j + 1] >= 0) known[j] = known[j + 1];
+      else if (known[j] < 0) known[j] = cost_lower_bound(cands[i].sides, cands[i].nodes);
+      open.push_back({known[j], i});
+    }
   }
   std::sort(open.begin(), open.end());
   for (const auto& [bound, i] : open) {

@@ -126,8 +126,13 @@ class Grower {
   /// cached.
   double cost_lower_bound(int sides, const std::array<int, 4>& nodes) const;
   /// Keeps of `cands` (each flagged whether it reaches a node of Z) those recurse() can try
-  /// and gives them their costs; see candidates().
-  void keep_cheapest(std::vector<PlacedPanel>& cands, const std::vector<char>& closes);
+  /// and gives them their costs; see candidates(). `known`: strut_costs() of the active strut,
+  /// `table_index`: each candidate's index in its Panels(s).
+  void keep_cheapest(std::vector<PlacedPanel>& cands, const std::vector<char>& closes,
+                     std::vector<double>& known, const std::vector<int>& table_index);
+  /// Lower bounds and costs of the panels of Panels(s) on the strut from node y (Zome vector
+  /// vid), 2 per panel, -1 where not known yet.
+  std::vector<double>& strut_costs(int y, int vid, std::size_t panels);
   /// node(position(y) + offset), where offset_id is offset's index in OptFill's panel table.
   int node_near(int y, int offset_id, const zome::ZVec& offset);
   bool used(const State& st, int node) const;  ///< in a placed or tentative panel
@@ -187,6 +192,8 @@ class Grower {
   static CostKey loop_key(int sides, const std::array<int, 4>& nodes);
   std::unordered_map<CostKey, double, CostKeyHash> cost_cache_;
   std::unordered_map<std::uint64_t, EdgeHits> edge_samples_;  ///< edge_key(lo, hi) -> hits
+  std::unordered_map<std::uint64_t, std::vector<double>> strut_costs_;  ///< strut_costs()
+  std::size_t strut_cost_numbers_ = 0;  ///< numbers held by strut_costs_
   std::unordered_set<CostKey, CostKeyHash> forbidden_;
 };
 
