@@ -101,11 +101,18 @@ bool sat_intersect(const PanelGeom& p, const PanelGeom& q) {
   for (int i = 0; i < q.sides; ++i) dax[na++] = dcross(nqd, qde[i]);
   for (int i = 0; i < p.sides; ++i)
     for (int j = 0; j < q.sides; ++j) dax[na++] = dcross(pde[i], qde[j]);
-  // Double filter: separated by more than `margin` (rounding is ~1e-12 at these magnitudes).
+  // Double filter (rounding is ~1e-12 at these magnitudes): separated on an axis by more than
+  // 1e-7 -> disjoint; overlapping by more than that on every axis -> they intersect (no axis
+  // separates them, and the axes are all the separating-axis test needs). An axis of length
+  // between 1e-9 (zero, up to rounding) and 1e-6 is left to the exact test.
+  bool overlap_everywhere = true;
   for (int a = 0; a < na; ++a) {
     const D3& ad = dax[a];
     const double len = std::sqrt(ddot(ad, ad));
-    if (!(len > 1e-6)) continue;
+    if (!(len > 1e-6)) {
+      if (len > 1e-9) overlap_everywhere = false;
+      continue;
+    }
     double pmin = 1e300, pmax = -1e300, qmin = 1e300, qmax = -1e300;
     for (int i = 0; i < p.sides; ++i) {
       const double x = ddot(ad, pd[i]) / len;
@@ -116,7 +123,9 @@ bool sat_intersect(const PanelGeom& p, const PanelGeom& q) {
       qmin = std::min(qmin, x), qmax = std::max(qmax, x);
     }
     if (pmax < qmin - 1e-7 || qmax < pmin - 1e-7) return false;
+    if (!(pmax > qmin + 1e-7 && qmax > pmin + 1e-7)) overlap_everywhere = false;
   }
+  if (overlap_everywhere) return true;
   // Exact data relative to p's first corner keeps the golden coefficients small.
   const ZVec o = p.z[0];
   std::array<GVec, 4> pz, qz, pe, qe;
