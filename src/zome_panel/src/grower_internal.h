@@ -66,6 +66,7 @@ struct Grower::Node {
   int side = 1;    ///< symmetry mode: sign of dot(z, plane normal), exact
   int faces = 0;   ///< committed faces with this corner
   int slot_row = -1;  ///< its row in Grower::slot_rows_ once a strut of Z ends here
+  int tentative = 0;  ///< corners of OptFill's tentative panels at this node
 };
 
 struct Grower::Face {

@@ -88,20 +88,29 @@ bool Grower::edge_free(const State& st, int a, int b, int v) const {
   return true;
 }
 
-bool Grower::slot_free(const State& st, int a, int b, int v) const {
+bool Grower::slot_free(int a, int b, int v) const {
   // v: the Zome vector b - a. A node's slot holds one strut: the slots of a and b this strut
-  // takes are free in Z and in the tentative panels, or hold this very strut.
-  const int sa = v / 3, sb = zome::ZomeSystem::opposite(sa);
-  const int at_a = slot_at(a, sa), at_b = slot_at(b, sb);
-  if ((at_a >= 0 && at_a != b) || (at_b >= 0 && at_b != a)) return false;
-  for (const PlacedPanel& p : st.panels)
-    for (int i = 0; i < p.sides; ++i) {
-      const int u = p.nodes[i], w = p.nodes[(i + 1) % p.sides];
-      const int su = p.struts[i] / 3, sw = zome::ZomeSystem::opposite(su);  // slots at u and w
-      if ((u == a && su == sa && w != b) || (u == b && su == sb && w != a)) return false;
-      if ((w == a && sw == sa && u != b) || (w == b && sw == sb && u != a)) return false;
+  // takes are free, or hold this very strut (tentative panels' struts are in the slots too).
+  const int at_a = slot_at(a, v / 3), at_b = slot_at(b, zome::ZomeSystem::opposite(v / 3));
+  return (at_a < 0 || at_a == b) && (at_b < 0 || at_b == a);
+}
+
+void Grower::place_tentative(const PlacedPanel& p, std::vector<std::array<int, 3>>& undo) {
+  for (int i = 0; i < p.sides; ++i) {
+    const int a = p.nodes[i], b = p.nodes[(i + 1) % p.sides], slot = p.struts[i] / 3;
+    nodes_[a].tentative += 1;
+    for (const auto& [u, su, w] : {std::array<int, 3>{a, slot, b}, {b, zome::ZomeSystem::opposite(slot), a}}) {
+      const int was = slot_at(u, su);
+      if (was == w) continue;
+      undo.push_back({u, su, was});
+      set_slot(u, su, w);
     }
-  return true;
+  }
+}
+
+void Grower::remove_tentative(const PlacedPanel& p, const std::vector<std::array<int, 3>>& undo) {
+  for (int i = 0; i < p.sides; ++i) nodes_[p.nodes[i]].tentative -= 1;
+  for (auto it = undo.rbegin(); it != undo.rend(); ++it) set_slot((*it)[0], (*it)[1], (*it)[2]);
 }
 
 std::vector<int> Grower::faces_near(const detail::PanelGeom& g, double margin) const {
@@ -222,20 +231,14 @@ int Grower::node_near(int y, int offset_id, const ZVec& offset) {
   return v;
 }
 
-bool Grower::used(const State& st, int v) const {
-  if (nodes_[v].faces > 0) return true;
-  for (const PlacedPanel& p : st.panels)
-    for (int k = 0; k < p.sides; ++k)
-      if (p.nodes[k] == v) return true;
-  return false;
-}
+bool Grower::used(int v) const { return nodes_[v].faces > 0 || nodes_[v].tentative > 0; }
 
 std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, int x, int y) {
   const zome::ZomeSystem& sys = zome::zome_system();
   const int vid = sys.find(nodes_[x].z - nodes_[y].z);
   if (vid < 0) return {};
   const double min_dot = std::cos(options_.max_normal_deviation_deg * M_PI / 180);
-  auto in_use = [&](int v) { return used(st, v); };
+  auto in_use = [&](int v) { return used(v); };
   // Panels(s) on the active strut (x -> y): the loops y -> x -> c2 (-> c3).
   std::vector<PlacedPanel> cands;
   std::vector<int> table_index;  // of each candidate in Panels(s)
@@ -262,7 +265,7 @@ std::vector<PlacedPanel> Grower::candidates(const Search& s, const State& st, in
     }
     for (int k = 0; k < c.sides && ok; ++k) {
       const int a = p.nodes[k], b = p.nodes[(k + 1) % c.sides];
-      ok = edge_free(st, a, b, c.struts[k]) && slot_free(st, a, b, c.struts[k]);
+      ok = edge_free(st, a, b, c.struts[k]) && slot_free(a, b, c.struts[k]);
       // Symmetry mode: a strut in Sigma has one panel in the half (the other is its mirror
       // image), so it is never grown onto from the half's side again.
       if (ok && symmetric_ && on_plane(a) && on_plane(b)) ok = edge_free(st, b, a, zome::ZomeSystem::negated(c.struts[k]));
@@ -416,7 +419,7 @@ void Grower::recurse(Search& s, State& st, int depth) {
   const int x = st.front[xpos], y = st.front[(xpos + 1) % m];
   std::vector<PlacedPanel> cands = candidates(s, st, x, y);
   if (cands.empty()) return;
-  auto in_use = [&](int v) { return used(st, v); };
+  auto in_use = [&](int v) { return used(v); };
   // By cost, ties by the loop (an order independent of which panels candidates() dropped).
   std::sort(cands.begin(), cands.end(), [](const PlacedPanel& a, const PlacedPanel& b) {
     if (a.cost != b.cost) return a.cost < b.cost;
@@ -457,6 +460,8 @@ void Grower::recurse(Search& s, State& st, int depth) {
     std::vector<int> saved;
     saved.swap(st.front);
     st.front = std::move(f);
+    std::vector<std::array<int, 3>> undo;
+    place_tentative(p, undo);
     st.panels.push_back(p);
     st.geoms.push_back(g);
     st.cost += p.cost;
@@ -464,6 +469,7 @@ void Grower::recurse(Search& s, State& st, int depth) {
     st.cost -= p.cost;
     st.geoms.pop_back();
     st.panels.pop_back();
+    remove_tentative(p, undo);
     st.front.swap(saved);
   }
 }

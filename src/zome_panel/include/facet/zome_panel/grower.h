@@ -135,14 +135,18 @@ class Grower {
   std::vector<double>& strut_costs(int y, int vid, std::size_t panels);
   /// node(position(y) + offset), where offset_id is offset's index in OptFill's panel table.
   int node_near(int y, int offset_id, const zome::ZVec& offset);
-  bool used(const State& st, int node) const;  ///< in a placed or tentative panel
+  bool used(int node) const;  ///< a corner of a placed or tentative panel
   /// No panel of Z or of the tentative ones has the half-edge a -> b (Zome vector v).
   bool edge_free(const State& st, int a, int b, int v) const;
-  /// The node at the other end of the strut of Z in node's slot, or -1.
+  /// The node at the other end of the strut of Z (or of a tentative panel) in node's slot, or -1.
   int slot_at(int node, int slot) const;
   void set_slot(int node, int slot, int other);
   /// The slots of a and b that the strut a -> b (Zome vector v) takes are free.
-  bool slot_free(const State& st, int a, int b, int v) const;
+  bool slot_free(int a, int b, int v) const;
+  /// OptFill's tentative panel p enters the slots and node counts of Z (undo: the slots it
+  /// changed, with their old values) and leaves them again.
+  void place_tentative(const PlacedPanel& p, std::vector<std::array<int, 3>>& undo);
+  void remove_tentative(const PlacedPanel& p, const std::vector<std::array<int, 3>>& undo);
   bool intersects(const State& st, const detail::PanelGeom& g) const;
   void add_face(const PlacedPanel& p);
   void rebuild(const std::vector<int>& keep);
