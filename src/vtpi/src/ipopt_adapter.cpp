@@ -5,9 +5,6 @@
 #include <IpIpoptApplication.hpp>
 #include <IpRegOptions.hpp>
 #include <IpTNLP.hpp>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -18,6 +15,7 @@
 #include "facet/core/report.h"
 #include "facet/vtpi/detail/stall.h"
 #include "facet/vtpi/engine.h"
+#include "heap_workspace.h"
 
 namespace facet::vtpi {
 
@@ -231,25 +229,6 @@ bool is_number(const std::string& s, double& v) {
   return end && *end == '\0' && !s.empty();
 }
 
-/// MUMPS allocates its factor workspace afresh for every factorization (Ipopt's interface frees
-/// it with the factor). Blocks above glibc's largest mmap threshold (32 MB) are mmap-ed, so every
-/// factorization page-faults its whole workspace in again: an elk.off dual solve with E_fair
-/// (3290 triangles) spends 12 million minor faults and a fifth of its CPU time in the kernel.
-/// Inside this guard glibc serves them from the heap and keeps the freed memory (no mmap, no
-/// trimming); afterwards glibc's defaults come back (freed memory is trimmed on the next free).
-class HeapWorkspace {
- public:
-#if defined(__GLIBC__)
-  HeapWorkspace() { mallopt(M_MMAP_MAX, 0), mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max()); }
-  ~HeapWorkspace() { mallopt(M_MMAP_MAX, kDefaultMmapMax), mallopt(M_TRIM_THRESHOLD, kDefaultTrim); }
-#endif
-  HeapWorkspace(const HeapWorkspace&) = delete;
-  HeapWorkspace& operator=(const HeapWorkspace&) = delete;
-
- private:
-  static constexpr int kDefaultMmapMax = 65536, kDefaultTrim = 128 * 1024;  // glibc's defaults
-};
-
 }  // namespace
 
 SolveResult solve_ipopt(const Problem& problem, const SolverOptions& options, Progress& progress) {
@@ -287,7 +266,7 @@ SolveResult solve_ipopt(const Problem& problem, const SolverOptions& options, Pr
                               std::to_string(nlp->m_) + " constraints");
   Ipopt::ApplicationReturnStatus status;
   {
-    const HeapWorkspace heap;
+    const detail::HeapWorkspace heap;
     status = app->OptimizeTNLP(nlp);
   }
   SolveResult r = std::move(nlp->result);

@@ -4,11 +4,15 @@
 
 #include "facet/vtpi/engine.h"
 #include "facet/vtpi/newton.h"
+#include "heap_workspace.h"
 #include "sqp.h"
 
 namespace facet::vtpi {
 
 SolveResult solve_newton(const Problem& problem, const SolverOptions& options, Progress& progress) {
+  // CHOLMOD's supernodal factorization allocates its update workspace for every call, and the
+  // iteration's vectors are O(rows): kept on the heap (gear x1: docs/vtpi.md).
+  const detail::HeapWorkspace heap;
   detail::Sqp sqp(problem, options, progress);
   return sqp.run();
 }
