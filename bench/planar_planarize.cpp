@@ -88,6 +88,8 @@ void run(const std::string& name, const PolyMesh& mesh, const std::string& prese
               100 * r.displacement.mean, 100 * r.displacement.max, 100 * d.hausdorff, 100 * d.rms,
               r.solve.method.c_str(), r.status.c_str());
   std::fflush(stdout);
+  // With --trace: the objective to full precision, to compare iterates between builds.
+  if (g_print_level > 0) std::fprintf(stderr, "objective %.16e\n", r.solve.objective);
 }
 
 /// The `distance` mode: the figures `run` prints, for an output written by any tool.
