@@ -125,6 +125,25 @@ bool AugmentedCholesky::analyze(const SpMat& K, int n) {
   for (int r = 0; r < m_; ++r)
     for (int a = row_begin_[r]; a < row_begin_[r + 1]; ++a)
       for (int b = row_begin_[r]; b <= a; ++b) pair_slot_.push_back(slot(j_col_[a], j_col_[b]));
+  // K's rows over both triangles (residual()): one pass over the columns appends each lower
+  // entry (i, c) to row i and, mirrored, to row c, so every row's columns come out ascending.
+  const int N = static_cast<int>(K.rows());
+  full_begin_.assign(N + 1, 0);
+  for (int c = 0; c < N; ++c)
+    for (int k = K.outerIndexPtr()[c]; k < K.outerIndexPtr()[c + 1]; ++k) {
+      ++full_begin_[K.innerIndexPtr()[k] + 1];
+      if (K.innerIndexPtr()[k] != c) ++full_begin_[c + 1];
+    }
+  for (int i = 0; i < N; ++i) full_begin_[i + 1] += full_begin_[i];
+  full_col_.resize(full_begin_[N]), full_slot_.resize(full_begin_[N]);
+  std::vector<int> fill(full_begin_.begin(), full_begin_.end() - 1);
+  for (int c = 0; c < N; ++c)
+    for (int k = K.outerIndexPtr()[c]; k < K.outerIndexPtr()[c + 1]; ++k) {
+      const int i = K.innerIndexPtr()[k];
+      full_col_[fill[i]] = c, full_slot_[fill[i]++] = k;
+      if (i != c) full_col_[fill[c]] = i, full_slot_[fill[c]++] = k;
+    }
+  full_values_.resize(full_begin_[N]);
   SerialOpenMp serial;
   chol_->llt.analyzePattern(M_);
   shift_.assign(m_, 0.0);
@@ -133,6 +152,7 @@ bool AugmentedCholesky::analyze(const SpMat& K, int n) {
 
 bool AugmentedCholesky::factorize(const double* K) {
   values_.assign(K, K + lowerK_.nonZeros());
+  for (std::size_t e = 0; e < full_slot_.size(); ++e) full_values_[e] = K[full_slot_[e]];
   double* M = M_.valuePtr();
   std::fill(M, M + M_.nonZeros(), 0.0);
   for (const auto& [k, s] : w_slots_) M[s] += K[k];
@@ -162,15 +182,16 @@ bool AugmentedCholesky::factorize(const double* K) {
 
 void AugmentedCholesky::residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x,
                                  Eigen::VectorXd& r) const {
-  r = b;
-  const int* outer = lowerK_.outerIndexPtr();
-  const int* inner = lowerK_.innerIndexPtr();
-  for (int c = 0; c < lowerK_.outerSize(); ++c)
-    for (int k = outer[c]; k < outer[c + 1]; ++k) {
-      const int i = inner[k];
-      r[i] -= values_[k] * x[c];
-      if (i != c) r[c] -= values_[k] * x[i];
-    }
+  // Row by row over both triangles, columns ascending: each r_i is the same sequence of
+  // subtractions as a pass over the lower triangle's columns would make, on any thread count.
+  const int N = static_cast<int>(b.size());
+  r.resize(N);
+#pragma omp parallel for schedule(static) if (N > 20000)
+  for (int i = 0; i < N; ++i) {
+    double acc = b[i];
+    for (int k = full_begin_[i]; k < full_begin_[i + 1]; ++k) acc -= full_values_[k] * x[full_col_[k]];
+    r[i] = acc;
+  }
 }
 
 void AugmentedCholesky::solve_perturbed(const Eigen::VectorXd& b, Eigen::VectorXd& z) {

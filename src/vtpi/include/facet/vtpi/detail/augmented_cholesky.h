@@ -62,6 +62,10 @@ class AugmentedCholesky {
   int n_ = 0, m_ = 0;
   SpMat lowerK_;                      ///< the KKT pattern (for the refinement's products)
   std::vector<double> values_;        ///< K's values of the last factorization
+  std::vector<int> full_begin_;       ///< K by rows over both triangles, columns ascending:
+  std::vector<int> full_col_;         ///< per row its entries' columns,
+  std::vector<int> full_slot_;        ///< their slots in K's lower triangle,
+  std::vector<double> full_values_;   ///< and their values of the last factorization
   SpMat M_;                           ///< lower triangle of W + J^T D^-1 J
   std::vector<std::pair<int, int>> w_slots_;   ///< (K slot, M slot) of W's entries
   std::vector<int> row_begin_;        ///< per row: its J entries in j_slot_/j_col_
