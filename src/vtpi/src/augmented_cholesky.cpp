@@ -125,6 +125,19 @@ bool AugmentedCholesky::analyze(const SpMat& K, int n) {
   for (int r = 0; r < m_; ++r)
     for (int a = row_begin_[r]; a < row_begin_[r + 1]; ++a)
       for (int b = row_begin_[r]; b <= a; ++b) pair_slot_.push_back(slot(j_col_[a], j_col_[b]));
+  // J by columns (solve_perturbed()): each column's entries, rows ascending.
+  jt_begin_.assign(n_ + 1, 0);
+  for (int c : j_col_) ++jt_begin_[c + 1];
+  for (int c = 0; c < n_; ++c) jt_begin_[c + 1] += jt_begin_[c];
+  jt_entry_.resize(j_col_.size()), jt_row_.resize(j_col_.size());
+  {
+    std::vector<int> next(jt_begin_.begin(), jt_begin_.end() - 1);
+    for (int r = 0; r < m_; ++r)
+      for (int e = row_begin_[r]; e < row_begin_[r + 1]; ++e) {
+        const int k = next[j_col_[e]]++;
+        jt_entry_[k] = e, jt_row_[k] = r;
+      }
+  }
   // K's rows over both triangles (residual()): one pass over the columns appends each lower
   // entry (i, c) to row i and, mirrored, to row c, so every row's columns come out ascending.
   const int N = static_cast<int>(K.rows());
@@ -195,17 +208,24 @@ void AugmentedCholesky::residual(const Eigen::VectorXd& b, const Eigen::VectorXd
 }
 
 void AugmentedCholesky::solve_perturbed(const Eigen::VectorXd& b, Eigen::VectorXd& z) {
-  // [W, J^T; J, -D] [x; y] = [a; c]:  M x = a + J^T D^-1 c,  y = D^-1 (J x - c).
-  Eigen::VectorXd rhs = b.head(n_);
-  for (int r = 0; r < m_; ++r) {
-    const double t = b[n_ + r] / shift_[r];
-    for (int e = row_begin_[r]; e < row_begin_[r + 1]; ++e) rhs[j_col_[e]] += values_[j_slot_[e]] * t;
+  // [W, J^T; J, -D] [x; y] = [a; c]:  M x = a + J^T D^-1 c,  y = D^-1 (J x - c). J^T's
+  // product by columns of J, rows ascending: the same additions per entry in the same order as
+  // a pass over J's rows, on any thread count.
+  t_.resize(m_);
+  for (int r = 0; r < m_; ++r) t_[r] = b[n_ + r] / shift_[r];
+  rhs_.resize(n_);
+#pragma omp parallel for schedule(static) if (n_ > 20000)
+  for (int c = 0; c < n_; ++c) {
+    double acc = b[c];
+    for (int k = jt_begin_[c]; k < jt_begin_[c + 1]; ++k) acc += values_[j_slot_[jt_entry_[k]]] * t_[jt_row_[k]];
+    rhs_[c] = acc;
   }
   z.resize(n_ + m_);
   {
     SerialOpenMp serial;
-    z.head(n_) = chol_->llt.solve(rhs);
+    z.head(n_) = chol_->llt.solve(rhs_);
   }
+#pragma omp parallel for schedule(static) if (m_ > 20000)
   for (int r = 0; r < m_; ++r) {
     double jx = 0;
     for (int e = row_begin_[r]; e < row_begin_[r + 1]; ++e) jx += values_[j_slot_[e]] * z[j_col_[e]];

@@ -70,6 +70,9 @@ class AugmentedCholesky {
   std::vector<std::pair<int, int>> w_slots_;   ///< (K slot, M slot) of W's entries
   std::vector<int> row_begin_;        ///< per row: its J entries in j_slot_/j_col_
   std::vector<int> j_slot_, j_col_;   ///< K slot and primal column of each J entry
+  std::vector<int> jt_begin_;         ///< J by columns: per primal column its entries
+  std::vector<int> jt_entry_, jt_row_;  ///< (index into j_slot_/j_col_, row), rows ascending
+  Eigen::VectorXd t_, rhs_;           ///< solve_perturbed()'s D^-1 c and M's right-hand side
   std::vector<int> pair_begin_;       ///< per row: its (a, b) pair slots in pair_slot_
   std::vector<int> pair_slot_;        ///< M slot of J entry pair (a >= b) of a row, row-major
   std::vector<int> row_diag_;         ///< K slot of each row's diagonal (-delta_c)
