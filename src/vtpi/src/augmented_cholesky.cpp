@@ -195,11 +195,11 @@ bool AugmentedCholesky::factorize(const double* K) {
 
 void AugmentedCholesky::residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x,
                                  Eigen::VectorXd& r) const {
-  // Row by row over both triangles, columns ascending: each r_i is the same sequence of
-  // subtractions as a pass over the lower triangle's columns would make, on any thread count.
+  // Row by row over both triangles, columns ascending (contiguous reads, no scattered writes):
+  // each r_i is the same sequence of subtractions as a pass over the lower triangle's columns.
+  // Serial: on two threads the second one spins between these short loops (docs/vtpi.md).
   const int N = static_cast<int>(b.size());
   r.resize(N);
-#pragma omp parallel for schedule(static) if (N > 20000)
   for (int i = 0; i < N; ++i) {
     double acc = b[i];
     for (int k = full_begin_[i]; k < full_begin_[i + 1]; ++k) acc -= full_values_[k] * x[full_col_[k]];
@@ -210,11 +210,10 @@ void AugmentedCholesky::residual(const Eigen::VectorXd& b, const Eigen::VectorXd
 void AugmentedCholesky::solve_perturbed(const Eigen::VectorXd& b, Eigen::VectorXd& z) {
   // [W, J^T; J, -D] [x; y] = [a; c]:  M x = a + J^T D^-1 c,  y = D^-1 (J x - c). J^T's
   // product by columns of J, rows ascending: the same additions per entry in the same order as
-  // a pass over J's rows, on any thread count.
+  // a pass over J's rows.
   t_.resize(m_);
   for (int r = 0; r < m_; ++r) t_[r] = b[n_ + r] / shift_[r];
   rhs_.resize(n_);
-#pragma omp parallel for schedule(static) if (n_ > 20000)
   for (int c = 0; c < n_; ++c) {
     double acc = b[c];
     for (int k = jt_begin_[c]; k < jt_begin_[c + 1]; ++k) acc += values_[j_slot_[jt_entry_[k]]] * t_[jt_row_[k]];
@@ -225,7 +224,6 @@ void AugmentedCholesky::solve_perturbed(const Eigen::VectorXd& b, Eigen::VectorX
     SerialOpenMp serial;
     z.head(n_) = chol_->llt.solve(rhs_);
   }
-#pragma omp parallel for schedule(static) if (m_ > 20000)
   for (int r = 0; r < m_; ++r) {
     double jx = 0;
     for (int e = row_begin_[r]; e < row_begin_[r + 1]; ++e) jx += values_[j_slot_[e]] * z[j_col_[e]];
