@@ -3,6 +3,7 @@
 // (symbolic analysis once), and the exact system met by iterative refinement.
 #include "facet/vtpi/detail/augmented_cholesky.h"
 
+#include <dlfcn.h>
 #include <omp.h>
 
 #include <Eigen/CholmodSupport>
@@ -34,22 +35,30 @@ int openblas_get_num_threads(void) __attribute__((weak));
 namespace facet::vtpi::detail {
 namespace {
 
+/// Set by SerialOpenMp: GOMP_parallel (below) runs a region's body directly on this thread.
+thread_local bool t_inline_regions = false;
+
 /// CHOLMOD's supernodal factorization opens OpenMP regions with a compiled-in 4 threads
 /// (CHOLMOD_OMP_NUM_THREADS) around loops of a few hundred entries; on a 2-core machine their
 /// wake-ups cost more than the loops (fertility: 2.6 s of system time in futex calls for a
 /// 4.9 s solve). Inside this guard every OpenMP region of the calling thread runs serially
 /// (max-active-levels 0), and so does OpenBLAS: the supernodes of these factors are too small
-/// for its threads (sword: 41.7 s wall with two against 37.3 s with one).
+/// for its threads (sword: 41.7 s wall with two against 37.3 s with one). Even a serial region
+/// costs libgomp a one-thread team and a futex wake-up at its closing barrier, one system call
+/// per supernode (sword: 9 % of the solve's CPU time); inside the guard GOMP_parallel runs the
+/// body directly instead, as an orphaned construct on one thread (the same work split).
 class SerialOpenMp {
  public:
-  SerialOpenMp() : levels_(omp_get_max_active_levels()) {
+  SerialOpenMp() : levels_(omp_get_max_active_levels()), inline_(t_inline_regions) {
     omp_set_max_active_levels(0);
+    t_inline_regions = true;
     if (openblas_get_num_threads && openblas_set_num_threads) {
       blas_threads_ = openblas_get_num_threads();
       if (blas_threads_ > 1) openblas_set_num_threads(1);
     }
   }
   ~SerialOpenMp() {
+    t_inline_regions = inline_;
     omp_set_max_active_levels(levels_);
     if (blas_threads_ > 1) openblas_set_num_threads(blas_threads_);
   }
@@ -58,10 +67,29 @@ class SerialOpenMp {
 
  private:
   int levels_;
+  bool inline_;
   int blas_threads_ = 0;
 };
 
 }  // namespace
+}  // namespace facet::vtpi::detail
+
+// libgomp's entry of `#pragma omp parallel` (GCC's ABI, GOMP_4.0), interposed: CHOLMOD's calls
+// resolve to this definition in the executable. Outside SerialOpenMp it forwards to libgomp's.
+extern "C" void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_threads, unsigned flags) {
+  if (facet::vtpi::detail::t_inline_regions) {
+    fn(data);
+    return;
+  }
+  using Entry = void (*)(void (*)(void*), void*, unsigned, unsigned);
+  static const Entry next = [] {
+    void* f = dlvsym(RTLD_NEXT, "GOMP_parallel", "GOMP_4.0");
+    return reinterpret_cast<Entry>(f ? f : dlsym(RTLD_NEXT, "GOMP_parallel"));
+  }();
+  next(fn, data, num_threads, flags);
+}
+
+namespace facet::vtpi::detail {
 
 struct AugmentedCholesky::Cholmod {
   Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> llt;
