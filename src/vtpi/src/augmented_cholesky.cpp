@@ -3,8 +3,10 @@
 // (symbolic analysis once), and the exact system met by iterative refinement.
 #include "facet/vtpi/detail/augmented_cholesky.h"
 
-#include <dlfcn.h>
 #include <omp.h>
+#if defined(__GLIBC__)
+#include <dlfcn.h>
+#endif
 
 #include <Eigen/CholmodSupport>
 #include <algorithm>
@@ -74,6 +76,7 @@ class SerialOpenMp {
 }  // namespace
 }  // namespace facet::vtpi::detail
 
+#if defined(__GLIBC__)
 // libgomp's entry of `#pragma omp parallel` (GCC's ABI, GOMP_4.0), interposed: CHOLMOD's calls
 // resolve to this definition in the executable. Outside SerialOpenMp it forwards to libgomp's.
 extern "C" void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_threads, unsigned flags) {
@@ -88,6 +91,7 @@ extern "C" void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_thread
   }();
   next(fn, data, num_threads, flags);
 }
+#endif
 
 namespace facet::vtpi::detail {
 
