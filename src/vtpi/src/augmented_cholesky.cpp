@@ -4,6 +4,9 @@
 #include "facet/vtpi/detail/augmented_cholesky.h"
 
 #include <omp.h>
+#if defined(__GLIBC__)
+#include <dlfcn.h>
+#endif
 
 #include <Eigen/CholmodSupport>
 #include <algorithm>
@@ -34,22 +37,30 @@ int openblas_get_num_threads(void) __attribute__((weak));
 namespace facet::vtpi::detail {
 namespace {
 
+/// Set by SerialOpenMp: GOMP_parallel (below) runs a region's body directly on this thread.
+thread_local bool t_inline_regions = false;
+
 /// CHOLMOD's supernodal factorization opens OpenMP regions with a compiled-in 4 threads
 /// (CHOLMOD_OMP_NUM_THREADS) around loops of a few hundred entries; on a 2-core machine their
 /// wake-ups cost more than the loops (fertility: 2.6 s of system time in futex calls for a
 /// 4.9 s solve). Inside this guard every OpenMP region of the calling thread runs serially
 /// (max-active-levels 0), and so does OpenBLAS: the supernodes of these factors are too small
-/// for its threads (sword: 41.7 s wall with two against 37.3 s with one).
+/// for its threads (sword: 41.7 s wall with two against 37.3 s with one). Even a serial region
+/// costs libgomp a one-thread team and a futex wake-up at its closing barrier, one system call
+/// per supernode (sword: 9 % of the solve's CPU time); inside the guard GOMP_parallel runs the
+/// body directly instead, as an orphaned construct on one thread (the same work split).
 class SerialOpenMp {
  public:
-  SerialOpenMp() : levels_(omp_get_max_active_levels()) {
+  SerialOpenMp() : levels_(omp_get_max_active_levels()), inline_(t_inline_regions) {
     omp_set_max_active_levels(0);
+    t_inline_regions = true;
     if (openblas_get_num_threads && openblas_set_num_threads) {
       blas_threads_ = openblas_get_num_threads();
       if (blas_threads_ > 1) openblas_set_num_threads(1);
     }
   }
   ~SerialOpenMp() {
+    t_inline_regions = inline_;
     omp_set_max_active_levels(levels_);
     if (blas_threads_ > 1) openblas_set_num_threads(blas_threads_);
   }
@@ -58,10 +69,31 @@ class SerialOpenMp {
 
  private:
   int levels_;
+  bool inline_;
   int blas_threads_ = 0;
 };
 
 }  // namespace
+}  // namespace facet::vtpi::detail
+
+#if defined(__GLIBC__)
+// libgomp's entry of `#pragma omp parallel` (GCC's ABI, GOMP_4.0), interposed: CHOLMOD's calls
+// resolve to this definition in the executable. Outside SerialOpenMp it forwards to libgomp's.
+extern "C" void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_threads, unsigned flags) {
+  if (facet::vtpi::detail::t_inline_regions) {
+    fn(data);
+    return;
+  }
+  using Entry = void (*)(void (*)(void*), void*, unsigned, unsigned);
+  static const Entry next = [] {
+    void* f = dlvsym(RTLD_NEXT, "GOMP_parallel", "GOMP_4.0");
+    return reinterpret_cast<Entry>(f ? f : dlsym(RTLD_NEXT, "GOMP_parallel"));
+  }();
+  next(fn, data, num_threads, flags);
+}
+#endif
+
+namespace facet::vtpi::detail {
 
 struct AugmentedCholesky::Cholmod {
   Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> llt;
@@ -125,6 +157,38 @@ bool AugmentedCholesky::analyze(const SpMat& K, int n) {
   for (int r = 0; r < m_; ++r)
     for (int a = row_begin_[r]; a < row_begin_[r + 1]; ++a)
       for (int b = row_begin_[r]; b <= a; ++b) pair_slot_.push_back(slot(j_col_[a], j_col_[b]));
+  // J by columns (solve_perturbed()): each column's entries, rows ascending.
+  jt_begin_.assign(n_ + 1, 0);
+  for (int c : j_col_) ++jt_begin_[c + 1];
+  for (int c = 0; c < n_; ++c) jt_begin_[c + 1] += jt_begin_[c];
+  jt_entry_.resize(j_col_.size()), jt_row_.resize(j_col_.size());
+  {
+    std::vector<int> next(jt_begin_.begin(), jt_begin_.end() - 1);
+    for (int r = 0; r < m_; ++r)
+      for (int e = row_begin_[r]; e < row_begin_[r + 1]; ++e) {
+        const int k = next[j_col_[e]]++;
+        jt_entry_[k] = e, jt_row_[k] = r;
+      }
+  }
+  // K's rows over both triangles (residual()): one pass over the columns appends each lower
+  // entry (i, c) to row i and, mirrored, to row c, so every row's columns come out ascending.
+  const int N = static_cast<int>(K.rows());
+  full_begin_.assign(N + 1, 0);
+  for (int c = 0; c < N; ++c)
+    for (int k = K.outerIndexPtr()[c]; k < K.outerIndexPtr()[c + 1]; ++k) {
+      ++full_begin_[K.innerIndexPtr()[k] + 1];
+      if (K.innerIndexPtr()[k] != c) ++full_begin_[c + 1];
+    }
+  for (int i = 0; i < N; ++i) full_begin_[i + 1] += full_begin_[i];
+  full_col_.resize(full_begin_[N]), full_slot_.resize(full_begin_[N]);
+  std::vector<int> fill(full_begin_.begin(), full_begin_.end() - 1);
+  for (int c = 0; c < N; ++c)
+    for (int k = K.outerIndexPtr()[c]; k < K.outerIndexPtr()[c + 1]; ++k) {
+      const int i = K.innerIndexPtr()[k];
+      full_col_[fill[i]] = c, full_slot_[fill[i]++] = k;
+      if (i != c) full_col_[fill[c]] = i, full_slot_[fill[c]++] = k;
+    }
+  full_values_.resize(full_begin_[N]);
   SerialOpenMp serial;
   chol_->llt.analyzePattern(M_);
   shift_.assign(m_, 0.0);
@@ -133,6 +197,7 @@ bool AugmentedCholesky::analyze(const SpMat& K, int n) {
 
 bool AugmentedCholesky::factorize(const double* K) {
   values_.assign(K, K + lowerK_.nonZeros());
+  for (std::size_t e = 0; e < full_slot_.size(); ++e) full_values_[e] = K[full_slot_[e]];
   double* M = M_.valuePtr();
   std::fill(M, M + M_.nonZeros(), 0.0);
   for (const auto& [k, s] : w_slots_) M[s] += K[k];
@@ -162,28 +227,34 @@ bool AugmentedCholesky::factorize(const double* K) {
 
 void AugmentedCholesky::residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x,
                                  Eigen::VectorXd& r) const {
-  r = b;
-  const int* outer = lowerK_.outerIndexPtr();
-  const int* inner = lowerK_.innerIndexPtr();
-  for (int c = 0; c < lowerK_.outerSize(); ++c)
-    for (int k = outer[c]; k < outer[c + 1]; ++k) {
-      const int i = inner[k];
-      r[i] -= values_[k] * x[c];
-      if (i != c) r[c] -= values_[k] * x[i];
-    }
+  // Row by row over both triangles, columns ascending (contiguous reads, no scattered writes):
+  // each r_i is the same sequence of subtractions as a pass over the lower triangle's columns.
+  // Serial: on two threads the second one spins between these short loops (docs/vtpi.md).
+  const int N = static_cast<int>(b.size());
+  r.resize(N);
+  for (int i = 0; i < N; ++i) {
+    double acc = b[i];
+    for (int k = full_begin_[i]; k < full_begin_[i + 1]; ++k) acc -= full_values_[k] * x[full_col_[k]];
+    r[i] = acc;
+  }
 }
 
 void AugmentedCholesky::solve_perturbed(const Eigen::VectorXd& b, Eigen::VectorXd& z) {
-  // [W, J^T; J, -D] [x; y] = [a; c]:  M x = a + J^T D^-1 c,  y = D^-1 (J x - c).
-  Eigen::VectorXd rhs = b.head(n_);
-  for (int r = 0; r < m_; ++r) {
-    const double t = b[n_ + r] / shift_[r];
-    for (int e = row_begin_[r]; e < row_begin_[r + 1]; ++e) rhs[j_col_[e]] += values_[j_slot_[e]] * t;
+  // [W, J^T; J, -D] [x; y] = [a; c]:  M x = a + J^T D^-1 c,  y = D^-1 (J x - c). J^T's
+  // product by columns of J, rows ascending: the same additions per entry in the same order as
+  // a pass over J's rows.
+  t_.resize(m_);
+  for (int r = 0; r < m_; ++r) t_[r] = b[n_ + r] / shift_[r];
+  rhs_.resize(n_);
+  for (int c = 0; c < n_; ++c) {
+    double acc = b[c];
+    for (int k = jt_begin_[c]; k < jt_begin_[c + 1]; ++k) acc += values_[j_slot_[jt_entry_[k]]] * t_[jt_row_[k]];
+    rhs_[c] = acc;
   }
   z.resize(n_ + m_);
   {
     SerialOpenMp serial;
-    z.head(n_) = chol_->llt.solve(rhs);
+    z.head(n_) = chol_->llt.solve(rhs_);
   }
   for (int r = 0; r < m_; ++r) {
     double jx = 0;

@@ -62,10 +62,17 @@ class AugmentedCholesky {
   int n_ = 0, m_ = 0;
   SpMat lowerK_;                      ///< the KKT pattern (for the refinement's products)
   std::vector<double> values_;        ///< K's values of the last factorization
+  std::vector<int> full_begin_;       ///< K by rows over both triangles, columns ascending:
+  std::vector<int> full_col_;         ///< per row its entries' columns,
+  std::vector<int> full_slot_;        ///< their slots in K's lower triangle,
+  std::vector<double> full_values_;   ///< and their values of the last factorization
   SpMat M_;                           ///< lower triangle of W + J^T D^-1 J
   std::vector<std::pair<int, int>> w_slots_;   ///< (K slot, M slot) of W's entries
   std::vector<int> row_begin_;        ///< per row: its J entries in j_slot_/j_col_
   std::vector<int> j_slot_, j_col_;   ///< K slot and primal column of each J entry
+  std::vector<int> jt_begin_;         ///< J by columns: per primal column its entries
+  std::vector<int> jt_entry_, jt_row_;  ///< (index into j_slot_/j_col_, row), rows ascending
+  Eigen::VectorXd t_, rhs_;           ///< solve_perturbed()'s D^-1 c and M's right-hand side
   std::vector<int> pair_begin_;       ///< per row: its (a, b) pair slots in pair_slot_
   std::vector<int> pair_slot_;        ///< M slot of J entry pair (a >= b) of a row, row-major
   std::vector<int> row_diag_;         ///< K slot of each row's diagonal (-delta_c)
