@@ -53,7 +53,9 @@ class SerialOpenMp {
  public:
   SerialOpenMp() : levels_(omp_get_max_active_levels()), inline_(t_inline_regions) {
     omp_set_max_active_levels(0);
-    t_inline_regions = true;
+    // Only outside a team: a region body run directly inside one would split its loops over
+    // the team's threads that never run them.
+    t_inline_regions = omp_get_num_threads() == 1;
     if (openblas_get_num_threads && openblas_set_num_threads) {
       blas_threads_ = openblas_get_num_threads();
       if (blas_threads_ > 1) openblas_set_num_threads(1);
