@@ -23,7 +23,7 @@ constexpr double kRelativeShift = 1e-7;
 
 /// Refinement steps at most, and the relative residual at which it stops.
 constexpr int kMaxRefinements = 10;
-constexpr double kRefinementTolerance = 1e-15;
+constexpr double kRefinementTolerance = 1e-14;
 
 }  // namespace
 }  // namespace facet::vtpi::detail
@@ -265,29 +265,87 @@ void AugmentedCholesky::solve_perturbed(const Eigen::VectorXd& b, Eigen::VectorX
   }
 }
 
+// Flexible GMRES on the unperturbed K, right-preconditioned by the perturbed solve (Saad,
+// "A flexible inner-outer preconditioned GMRES algorithm", 1993; GMRES-based iterative
+// refinement as in Carson & Higham 2017). The stationary refinement z += K_D^-1 (b - K z)
+// contracts by the largest eigenvalue of D (D + J W^-1 J^T)^-1, which nearly dependent
+// coplanarity rows push towards 1 (gear x1: 0.15-0.3 per step; 10 steps end at relative
+// residuals 1e-12 to 1e-14); GMRES minimizes the residual over all combinations of the same
+// products. A step costs one perturbed solve and one product with K, as a refinement step does;
+// the cycle keeps the preconditioned directions Z_j = K_D^-1 V_j.
 Eigen::VectorXd AugmentedCholesky::solve(const Eigen::VectorXd& b) {
-  Eigen::VectorXd z, dz, r;
+  const int N = n_ + m_;
+  const double bnorm = std::max(b.lpNorm<Eigen::Infinity>(), 1e-300);
+  const double target = kRefinementTolerance * bnorm;
+  Eigen::VectorXd z;
   solve_perturbed(b, z);
-  // Iterative refinement on the unperturbed matrix; stops when the residual no longer falls.
-  const double target = kRefinementTolerance * std::max(b.lpNorm<Eigen::Infinity>(), 1e-300);
-  residual(b, z, r);
-  double norm = r.lpNorm<Eigen::Infinity>();
+  residual(b, z, r_);
+  double norm = r_.lpNorm<Eigen::Infinity>();
   last_refinements_ = 0;
-  while (norm > target && last_refinements_ < kMaxRefinements && std::isfinite(norm)) {
-    solve_perturbed(r, dz);
-    const Eigen::VectorXd trial = z + dz;
-    Eigen::VectorXd rt;
-    residual(b, trial, rt);
-    const double nt = rt.lpNorm<Eigen::Infinity>();
-    ++last_refinements_;
-    if (!(nt < 0.5 * norm)) {
-      if (nt < norm) z = trial, norm = nt;
-      break;
+  constexpr int k_max = kMaxRefinements;
+  V_.resize(N, k_max + 1), Z_.resize(N, k_max);
+  H_.setZero(k_max + 1, k_max);
+  Eigen::VectorXd g(k_max + 1), cs(k_max), sn(k_max), w(N), zj;
+  while (norm > target && last_refinements_ < k_max && std::isfinite(norm)) {
+    const double beta = r_.norm();
+    // The cycle stops where the residual's largest entry would meet the target, estimated
+    // from the ratio of its two norms at the cycle's start.
+    const double inner_target = target * beta / norm;
+    V_.col(0) = r_ / beta;
+    g.setZero(), g[0] = beta;
+    int j = 0;
+    while (last_refinements_ < k_max) {
+      vj_ = V_.col(j);
+      solve_perturbed(vj_, zj);
+      Z_.col(j) = zj;
+      ++last_refinements_;
+      product(zj, w);
+      for (int i = 0; i <= j; ++i) {  // modified Gram-Schmidt
+        const double h = V_.col(i).dot(w);
+        H_(i, j) = h;
+        w -= h * V_.col(i);
+      }
+      const double h_next = w.norm();
+      H_(j + 1, j) = h_next;
+      if (h_next > 0) V_.col(j + 1) = w / h_next;
+      for (int i = 0; i < j; ++i) {  // the earlier Givens rotations, then this column's own
+        const double t = cs[i] * H_(i, j) + sn[i] * H_(i + 1, j);
+        H_(i + 1, j) = -sn[i] * H_(i, j) + cs[i] * H_(i + 1, j);
+        H_(i, j) = t;
+      }
+      const double rho = std::hypot(H_(j, j), h_next);
+      cs[j] = rho > 0 ? H_(j, j) / rho : 1, sn[j] = rho > 0 ? h_next / rho : 0;
+      H_(j, j) = rho, H_(j + 1, j) = 0;
+      g[j + 1] = -sn[j] * g[j], g[j] *= cs[j];
+      ++j;
+      if (!(std::abs(g[j]) > inner_target) || rho == 0 || h_next == 0) break;
     }
-    z = trial, r = rt, norm = nt;
+    // y = R^-1 g on the rotated j x j triangle; the trial point z + Z y.
+    Eigen::VectorXd y = g.head(j);
+    for (int i = j - 1; i >= 0; --i) {
+      for (int c = i + 1; c < j; ++c) y[i] -= H_(i, c) * y[c];
+      y[i] = H_(i, i) != 0 ? y[i] / H_(i, i) : 0;
+    }
+    const Eigen::VectorXd trial = z + Z_.leftCols(j) * y;
+    residual(b, trial, rt_);
+    const double nt = rt_.lpNorm<Eigen::Infinity>();
+    if (!(nt < norm)) break;  // rounding: no better combination
+    const bool stalled = !(nt < 0.5 * norm);
+    z = trial, r_.swap(rt_), norm = nt;
+    if (stalled) break;
   }
-  last_residual_ = norm / std::max(b.lpNorm<Eigen::Infinity>(), 1e-300);
+  last_residual_ = norm / bnorm;
   return z;
+}
+
+void AugmentedCholesky::product(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+  const int N = static_cast<int>(x.size());
+  y.resize(N);
+  for (int i = 0; i < N; ++i) {
+    double acc = 0;
+    for (int k = full_begin_[i]; k < full_begin_[i + 1]; ++k) acc += full_values_[k] * x[full_col_[k]];
+    y[i] = acc;
+  }
 }
 
 }  // namespace facet::vtpi::detail

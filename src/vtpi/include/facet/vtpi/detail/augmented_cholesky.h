@@ -11,6 +11,7 @@
 // kernels without pivoting. D is the KKT matrix's own -delta_c where that is larger, else a
 // small multiple of each row's scale (kRelativeShift); the exact system (D = delta_c, possibly
 // 0) is then met by iterative refinement on the unperturbed matrix.
+#include <Eigen/Dense>
 #include <Eigen/SparseCore>
 #include <memory>
 #include <vector>
@@ -54,6 +55,8 @@ class AugmentedCholesky {
  private:
   /// r = b - K x for the symmetric K given by its lower triangle values_.
   void residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x, Eigen::VectorXd& r) const;
+  /// y = K x.
+  void product(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
   /// The perturbed solve (D = shift_) of K_D z = b.
   void solve_perturbed(const Eigen::VectorXd& b, Eigen::VectorXd& z);
 
@@ -72,7 +75,10 @@ class AugmentedCholesky {
   std::vector<int> j_slot_, j_col_;   ///< K slot and primal column of each J entry
   std::vector<int> jt_begin_;         ///< J by columns: per primal column its entries
   std::vector<int> jt_entry_, jt_row_;  ///< (index into j_slot_/j_col_, row), rows ascending
-  Eigen::VectorXd t_, rhs_;           ///< solve_perturbed()'s D^-1 c and M's right-hand side
+  Eigen::VectorXd t_, rhs_;
+  Eigen::MatrixXd V_, Z_, H_;         ///< solve()'s Krylov basis, its preconditioned directions
+                                      ///< and Hessenberg matrix (kept between solves)
+  Eigen::VectorXd r_, rt_, vj_;       ///< solve()'s residuals and current basis vector           ///< solve_perturbed()'s D^-1 c and M's right-hand side
   std::vector<int> pair_begin_;       ///< per row: its (a, b) pair slots in pair_slot_
   std::vector<int> pair_slot_;        ///< M slot of J entry pair (a >= b) of a row, row-major
   std::vector<int> row_diag_;         ///< K slot of each row's diagonal (-delta_c)
