@@ -1,6 +1,6 @@
 // AugmentedCholesky (facet/vtpi/detail/augmented_cholesky.h): the primal Schur complement
 // M = W + J^T D^-1 J of the regularized KKT matrix, factorized by CHOLMOD's supernodal Cholesky
-// (symbolic analysis once), and the exact system met by iterative refinement.
+// (symbolic analysis once), and the exact system met by GMRES-based iterative refinement.
 #include "facet/vtpi/detail/augmented_cholesky.h"
 
 #include <omp.h>

@@ -10,7 +10,8 @@
 // per point plus one per row, and it is SPD, so the supernodal factorization runs on BLAS-3
 // kernels without pivoting. D is the KKT matrix's own -delta_c where that is larger, else a
 // small multiple of each row's scale (kRelativeShift); the exact system (D = delta_c, possibly
-// 0) is then met by iterative refinement on the unperturbed matrix.
+// 0) is then met by GMRES-based iterative refinement on the unperturbed matrix (FGMRES
+// right-preconditioned by the perturbed solve).
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 #include <memory>
@@ -42,10 +43,10 @@ class AugmentedCholesky {
   int null_pivots() const { return 0; }
 
   /// K [x; y] = b for the factorized values (D = the matrix's own delta_c), by the Cholesky of M
-  /// and iterative refinement.
+  /// and GMRES-based iterative refinement.
   Eigen::VectorXd solve(const Eigen::VectorXd& b);
 
-  /// Refinement steps of the last solve(), for the trace.
+  /// GMRES steps (perturbed solves after the first) of the last solve(), for the trace.
   int last_refinements() const { return last_refinements_; }
   /// The last solve's residual |b - K x|_inf / |b|_inf: near rounding where the refinement
   /// converged; large where the unperturbed K is singular (J rank deficient and delta_c = 0),
