@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <omp.h>
 #include <random>
 
 #include "facet/vtpi/detail/augmented_cholesky.h"
@@ -136,3 +137,42 @@ TEST(AugmentedCholesky, ItsResidualShowsASingularSystemItCannotSolve) {
   ok.solve(b);
   EXPECT_LT(ok.last_relative_residual(), 1e-12);
 }
+
+TEST(AugmentedCholesky, SolvesTheSameInsideAnOpenMpTeamAndLeavesOtherRegionsParallel) {
+  // The solve runs CHOLMOD's OpenMP regions inline on the calling thread (GOMP_parallel,
+  // augmented_cholesky.cpp) only outside a team: inside one, a region body run directly would
+  // split its loops over threads that never run them. Other regions still get their team.
+  const RandomKkt k = random_kkt(400, 150, 3.0, 0.0, 11);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(k.n + k.m, -1, 1);
+  auto factorize_and_solve = [&] {  // CHOLMOD's regions are in the numeric factorization
+    AugmentedCholesky chol;
+    EXPECT_TRUE(chol.analyze(k.lower, k.n));
+    EXPECT_TRUE(chol.factorize(k.lower.valuePtr()));
+    return chol.solve(b);
+  };
+  const Eigen::VectorXd alone = factorize_and_solve();
+  Eigen::VectorXd in_team;
+  int team = 0;
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    {
+      team = omp_get_num_threads();
+      in_team = factorize_and_solve();
+    }
+  }
+  EXPECT_EQ((in_team - alone).lpNorm<Eigen::Infinity>(), 0.0) << "team of " << team;
+  EXPECT_LT((k.K * alone - b).lpNorm<Eigen::Infinity>(), 1e-10);
+  long sum = 0;
+  int threads = 0;
+#pragma omp parallel for num_threads(2) reduction(+ : sum) reduction(max : threads)
+  for (int i = 0; i < 1000; ++i) {
+    sum += i;
+    threads = std::max(threads, omp_get_num_threads());
+  }
+  EXPECT_EQ(sum, 999L * 1000 / 2);
+  if (omp_get_thread_limit() >= 2 && omp_get_max_active_levels() >= 1) {
+    EXPECT_EQ(threads, 2);
+  }
+}
+
