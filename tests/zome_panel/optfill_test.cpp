@@ -2,6 +2,8 @@
 // every in-plane filling has cost exactly 0 and so the known optimum is 0.
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "facet/core/generators.h"
 #include "facet/core/surface.h"
 #include "../../src/zome_panel/src/grower_internal.h"  // panel_cost
@@ -190,35 +192,57 @@ TEST(OptFill, NoFillingWithinTooSmallDepth) {
 namespace facet::zome_panel {
 namespace {
 
+/// A Grower on the generated hemisphere with the Zome frame at `translation` (scale 0.15), and
+/// the panels of Panels(d, l) placed in it.
+struct HemisphereGrower {
+  PolyMesh mesh = generate::hemisphere(10);
+  SurfaceProjector proj{mesh};
+  GrowingField field = harmonic_field(mesh, harmonic_center(mesh));
+  zome::Similarity frame;
+  PanelOptions options;
+  std::unique_ptr<Grower> g;
+
+  explicit HemisphereGrower(const std::array<double, 3>& translation) {
+    frame.scale = 0.15;
+    frame.translation = translation;
+    g = std::make_unique<Grower>(mesh, proj, field, frame, options);
+  }
+
+  /// f(sides, corner node ids, world corners) for the panels of the Zome vectors first, first +
+  /// step, ... whose normal has z >= min_z, each placed at every origin; returns their count.
+  template <class F>
+  int for_each_panel(int first, int step, double min_z, const std::vector<ZVec>& origins, F f) {
+    const zome::ZomeSystem& sys = zome::zome_system();
+    int placed = 0;
+    for (int v = first; v < zome::kZomeVectorCount; v += step)
+      for (const auto& L : sys.panels(v / 3, v % 3)) {
+        const auto nz = zome::to_double(sys.vector(L.edges[0]).vector.cross(sys.vector(L.edges[1]).vector));
+        if (Vec3(nz[0], nz[1], nz[2]).normalized()[2] < min_z) continue;
+        for (const ZVec& o : origins) {
+          const auto z = sys.panel_corners(L, o);
+          std::array<int, 4> ids{-1, -1, -1, -1};
+          std::array<Vec3, 4> w;
+          for (int k = 0; k < L.sides; ++k) {
+            ids[k] = g->node(z[k]);
+            const auto p = frame.apply(z[k]);
+            w[k] = Vec3(p[0], p[1], p[2]);
+          }
+          f(L.sides, ids, w);
+          ++placed;
+        }
+      }
+    return placed;
+  }
+};
+
 TEST(PanelCost, CachedCostEqualsDirectEvaluation) {
   // Grower::cost caches per placed panel (keyed by its node loop); it must equal the direct
   // evaluation of Section 10.2's cost for every panel, however the loop is entered.
-  const PolyMesh mesh = generate::hemisphere(10);
-  const SurfaceProjector proj(mesh);
-  const GrowingField field = harmonic_field(mesh, harmonic_center(mesh));
-  zome::Similarity frame;
-  frame.scale = 0.15;
-  frame.translation = {0, 0, 1};
-  PanelOptions options;
-  Grower g(mesh, proj, field, frame, options);
-  const zome::ZomeSystem& sys = zome::zome_system();
-  int compared = 0;
-  for (int v = 0; v < zome::kZomeVectorCount; v += 7)
-    for (const auto& L : sys.panels(v / 3, v % 3)) {
-      const auto z = sys.panel_corners(L);
-      const auto nz = zome::to_double(sys.vector(L.edges[0]).vector.cross(sys.vector(L.edges[1]).vector));
-      if (Vec3(nz[0], nz[1], nz[2]).normalized()[2] < 0.5) continue;
-      std::array<int, 4> ids{-1, -1, -1, -1};
-      std::array<Vec3, 4> w;
-      for (int k = 0; k < L.sides; ++k) {
-        ids[k] = g.node(z[k]);
-        const auto p = frame.apply(z[k]);
-        w[k] = Vec3(p[0], p[1], p[2]);
-      }
-      const double direct = panel_cost(proj, L.sides, w, frame.scale, options.alpha);
-      EXPECT_NEAR(g.cost(L.sides, ids), direct, 1e-9 * (1 + direct));
-      ++compared;
-    }
+  HemisphereGrower h({0, 0, 1});
+  const int compared = h.for_each_panel(0, 7, 0.5, {ZVec()}, [&](int sides, const auto& ids, const auto& w) {
+    const double direct = panel_cost(h.proj, sides, w, h.frame.scale, h.options.alpha);
+    EXPECT_NEAR(h.g->cost(sides, ids), direct, 1e-9 * (1 + direct));
+  });
   EXPECT_GT(compared, 300);
 }
 
@@ -228,15 +252,7 @@ TEST(PanelCost, EqualsThePlainLatticeEvaluation) {
   // (no hints, no shared edge samples), (1 - alpha) E_close + alpha E_orient. The frame is
   // off the mesh's mirror planes: a sample on one can have two closest points (mirror images
   // with different normals), which the searches may pick differently.
-  const PolyMesh mesh = generate::hemisphere(10);
-  const SurfaceProjector proj(mesh);
-  const GrowingField field = harmonic_field(mesh, harmonic_center(mesh));
-  zome::Similarity frame;
-  frame.scale = 0.15;
-  frame.translation = {0.0123, 0.0371, 1};
-  PanelOptions options;
-  Grower g(mesh, proj, field, frame, options);
-  const zome::ZomeSystem& sys = zome::zome_system();
+  HemisphereGrower h({0.0123, 0.0371, 1});
   auto plain = [&](int sides, const std::array<Vec3, 4>& c) {
     std::vector<Vec3> samples;
     if (sides == 3) {
@@ -252,33 +268,19 @@ TEST(PanelCost, EqualsThePlainLatticeEvaluation) {
     const Vec3 n = (sides == 3 ? (c[1] - c[0]).cross(c[2] - c[0]) : (c[2] - c[0]).cross(c[3] - c[1])).normalized();
     double close = 0, orient = 0;
     for (const Vec3& q : samples) {
-      const auto hit = proj.project(q);
+      const auto hit = h.proj.project(q);
       close += (hit.point - q).squaredNorm();
       orient += (hit.normal - n).squaredNorm();
     }
     const double m = double(samples.size());
-    return (1 - options.alpha) * close / (m * frame.scale * frame.scale) + options.alpha * orient / (4 * m);
+    return (1 - h.options.alpha) * close / (m * h.frame.scale * h.frame.scale) + h.options.alpha * orient / (4 * m);
   };
-  int compared = 0;
-  for (int v = 1; v < zome::kZomeVectorCount; v += 5)
-    for (const auto& L : sys.panels(v / 3, v % 3)) {
-      const auto nz = zome::to_double(sys.vector(L.edges[0]).vector.cross(sys.vector(L.edges[1]).vector));
-      if (Vec3(nz[0], nz[1], nz[2]).normalized()[2] < 0.3) continue;
-      // Two placements: at the origin and one short strut away (panels then share edges).
-      for (const zome::ZVec& o : {zome::ZVec(), sys.vector(zome::ZomeSystem::vector_id(4, 1)).vector}) {
-        const auto z = sys.panel_corners(L, o);
-        std::array<int, 4> ids{-1, -1, -1, -1};
-        std::array<Vec3, 4> w;
-        for (int k = 0; k < L.sides; ++k) {
-          ids[k] = g.node(z[k]);
-          const auto p = frame.apply(z[k]);
-          w[k] = Vec3(p[0], p[1], p[2]);
-        }
-        const double expected = plain(L.sides, w);
-        EXPECT_NEAR(g.cost(L.sides, ids), expected, 1e-12 * (1 + expected));
-        ++compared;
-      }
-    }
+  // Two placements: at the origin and one short strut away (panels then share edges).
+  const ZVec shifted = zome::zome_system().vector(zome::ZomeSystem::vector_id(4, 1)).vector;
+  const int compared = h.for_each_panel(1, 5, 0.3, {ZVec(), shifted}, [&](int sides, const auto& ids, const auto& w) {
+    const double expected = plain(sides, w);
+    EXPECT_NEAR(h.g->cost(sides, ids), expected, 1e-12 * (1 + expected));
+  });
   EXPECT_GT(compared, 300);
 }
 
