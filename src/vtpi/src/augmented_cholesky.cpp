@@ -227,18 +227,34 @@ bool AugmentedCholesky::factorize(const double* K) {
   return true;
 }
 
+namespace {
+
+/// Row by row over K's both triangles, columns ascending (contiguous reads, no scattered
+/// writes): out_i = base_i - sum (kSubtract) or sum_k K_ik x_k, the terms taken one by one in
+/// column order, so each out_i is the same sequence of operations as a pass over the lower
+/// triangle's columns. Serial: on two threads the second one spins between these short loops
+/// (docs/vtpi.md).
+template <bool kSubtract>
+void row_products(const std::vector<int>& begin, const std::vector<int>& col,
+                  const std::vector<double>& values, const Eigen::VectorXd* base,
+                  const Eigen::VectorXd& x, Eigen::VectorXd& out) {
+  const int N = static_cast<int>(x.size());
+  out.resize(N);
+  for (int i = 0; i < N; ++i) {
+    double acc = base ? (*base)[i] : 0.0;
+    for (int k = begin[i]; k < begin[i + 1]; ++k) {
+      if constexpr (kSubtract) acc -= values[k] * x[col[k]];
+      else acc += values[k] * x[col[k]];
+    }
+    out[i] = acc;
+  }
+}
+
+}  // namespace
+
 void AugmentedCholesky::residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x,
                                  Eigen::VectorXd& r) const {
-  // Row by row over both triangles, columns ascending (contiguous reads, no scattered writes):
-  // each r_i is the same sequence of subtractions as a pass over the lower triangle's columns.
-  // Serial: on two threads the second one spins between these short loops (docs/vtpi.md).
-  const int N = static_cast<int>(b.size());
-  r.resize(N);
-  for (int i = 0; i < N; ++i) {
-    double acc = b[i];
-    for (int k = full_begin_[i]; k < full_begin_[i + 1]; ++k) acc -= full_values_[k] * x[full_col_[k]];
-    r[i] = acc;
-  }
+  row_products<true>(full_begin_, full_col_, full_values_, &b, x, r);
 }
 
 void AugmentedCholesky::solve_perturbed(const Eigen::VectorXd& b, Eigen::VectorXd& z) {
@@ -339,13 +355,7 @@ Eigen::VectorXd AugmentedCholesky::solve(const Eigen::VectorXd& b) {
 }
 
 void AugmentedCholesky::product(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
-  const int N = static_cast<int>(x.size());
-  y.resize(N);
-  for (int i = 0; i < N; ++i) {
-    double acc = 0;
-    for (int k = full_begin_[i]; k < full_begin_[i + 1]; ++k) acc += full_values_[k] * x[full_col_[k]];
-    y[i] = acc;
-  }
+  row_products<false>(full_begin_, full_col_, full_values_, nullptr, x, y);
 }
 
 }  // namespace facet::vtpi::detail

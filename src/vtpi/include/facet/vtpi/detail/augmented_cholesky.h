@@ -76,10 +76,10 @@ class AugmentedCholesky {
   std::vector<int> j_slot_, j_col_;   ///< K slot and primal column of each J entry
   std::vector<int> jt_begin_;         ///< J by columns: per primal column its entries
   std::vector<int> jt_entry_, jt_row_;  ///< (index into j_slot_/j_col_, row), rows ascending
-  Eigen::VectorXd t_, rhs_;
+  Eigen::VectorXd t_, rhs_;           ///< solve_perturbed()'s D^-1 c and M's right-hand side
   Eigen::MatrixXd V_, Z_, H_;         ///< solve()'s Krylov basis, its preconditioned directions
                                       ///< and Hessenberg matrix (kept between solves)
-  Eigen::VectorXd r_, rt_, vj_;       ///< solve()'s residuals and current basis vector           ///< solve_perturbed()'s D^-1 c and M's right-hand side
+  Eigen::VectorXd r_, rt_, vj_;       ///< solve()'s residuals and current basis vector
   std::vector<int> pair_begin_;       ///< per row: its (a, b) pair slots in pair_slot_
   std::vector<int> pair_slot_;        ///< M slot of J entry pair (a >= b) of a row, row-major
   std::vector<int> row_diag_;         ///< K slot of each row's diagonal (-delta_c)
